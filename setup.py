@@ -1,0 +1,36 @@
+"""Builds the C++ core of evorobotpy: the network library `net` and the Er robot tasks.
+
+`pip install -e .` is the whole build: Cython translates each .pyx, the C++ compiler
+builds it with the library sources it wraps, and the modules land where Python finds
+them from any folder (`import net`).
+"""
+import numpy
+from Cython.Build import cythonize
+from setuptools import Extension, setup
+
+# -O3 lets gcc vectorise the network loops; -ffp-contract=off keeps every
+# multiply-add rounded as written, so results do not depend on FMA support.
+CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-function"]
+EVONET = ["lib/evonet/evonet.cpp"]
+INCLUDES = [numpy.get_include(), "lib/evonet", "lib/common"]
+
+
+def cpp_module(name, pyx, sources):
+    """A Cython module compiled together with the C++ files it wraps."""
+    return Extension(name, [pyx] + sources, language="c++",
+                     include_dirs=INCLUDES + sorted({s.rsplit("/", 1)[0] for s in sources}),
+                     extra_compile_args=CXX_FLAGS,
+                     define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")])
+
+
+EXTENSIONS = [
+    cpp_module("net", "lib/evonet/net.pyx", EVONET),
+    # extensions: the Er task modules are added below this line
+]
+
+setup(
+    ext_modules=cythonize(EXTENSIONS, build_dir="build/cython",
+                          include_path=["lib/evonet", "lib/common"],
+                          compiler_directives={"language_level": 3, "boundscheck": False,
+                                               "wraparound": False}),
+)
