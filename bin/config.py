@@ -1,0 +1,161 @@
+"""Reads an experiment's .ini file into one immutable, validated Config object.
+
+Every option has a type, a default and a one-line meaning; the table below is the
+single source of truth (doc/ and the tests read it too). Option names are
+case-insensitive, as in Python's configparser; unknown names are errors that suggest
+the closest valid one.
+"""
+import configparser
+import dataclasses
+import difflib
+import os
+
+from errors import UsageError
+
+
+@dataclasses.dataclass(frozen=True)
+class Option:
+    name: str
+    type: type
+    default: object
+    help: str
+
+
+ADAPT_OPTIONS = [
+    Option("environment", str, None, "problem name: a Gymnasium id, an evorobotpy/... id or an Er task"),
+    Option("import", str, "", "Python module to import first, to register extra Gymnasium ids"),
+    Option("algo", str, "Salimans", "algorithm: Salimans (OpenAI-ES), SSS, ssshc, CMAES, coevo2"),
+    Option("maxmsteps", float, 1.0, "budget in millions of environment steps (may be fractional)"),
+    Option("sampleSize", int, 20, "OpenAI-ES: antithetic pairs per generation (0: 4+3 ln nparams); SSS: population"),
+    Option("stepsize", float, 0.01, "Adam learning rate"),
+    Option("noiseStdDev", float, 0.02, "standard deviation of the parameter perturbations"),
+    Option("wdecay", int, 0, "1: weight decay, adds 0.005*theta to the descent direction"),
+    Option("sameenvcond", int, 0, "1: every candidate of a generation sees the same episodes"),
+    Option("evalCenter", int, 1, "1: evaluate the centroid each generation (0: skip it)"),
+    Option("saveeach", float, 60.0, "minutes between saves of the output files"),
+    Option("saveeachg", int, 0, "also save centroid and Adam moments every this many generations (0: off)"),
+    Option("fromgeneration", int, 0, "kept for old .ini files; a killed run resumes from its checkpoint instead"),
+    Option("nrobots", int, 1, "robots (networks) per episode; must match the Er task"),
+    Option("heterogeneous", int, 0, "1: each robot has its own parameters"),
+]
+
+POLICY_OPTIONS = [
+    Option("ntrials", int, 1, "episodes per evaluation (fitness = mean return)"),
+    Option("nttrials", int, 0, "post-evaluation episodes, also the episodes shown by -t"),
+    Option("maxsteps", int, 1000, "maximum steps per episode"),
+    Option("nhiddens", int, 50, "hidden units per layer"),
+    Option("nhiddens2", int, 0, "unused, kept for old .ini files"),
+    Option("nlayers", int, 1, "hidden layers (feed-forward networks)"),
+    Option("bias", int, 0, "1: hidden and output units have biases"),
+    Option("out_type", int, 2, "output activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
+    Option("afunction", int, 2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
+    Option("architecture", int, 0, "0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM"),
+    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 normalised columns, 2 uniform in [-wrange, wrange]"),
+    Option("action_noise", int, 0, "0 none, 1 Gaussian of std action_noise_range, 2 evolvable std"),
+    Option("action_noise_range", float, 0.01, "standard deviation of the action noise (action_noise = 1)"),
+    Option("normalize", int, 0, "1: normalise observations with running mean and std"),
+    Option("clip", int, 0, "1: clip normalised observations to [-5, 5]"),
+    Option("wrange", float, 1.0, "half range of the uniform initialisation (winit = 2)"),
+    Option("nbins", int, 1, "output neurons per action, decoded by argmax (1: direct output)"),
+]
+
+SECTIONS = {"ADAPT": ADAPT_OPTIONS, "POLICY": POLICY_OPTIONS}
+
+
+def _attr(name):
+    return name.lower()
+
+
+@dataclasses.dataclass(frozen=True)
+class Section:
+    """Values of one .ini section, read through attributes named in lower case."""
+    values: dict
+
+    def __getattr__(self, name):
+        try:
+            return self.values[name.lower()]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+@dataclasses.dataclass(frozen=True)
+class Config:
+    path: str
+    adapt: Section
+    policy: Section
+    task: dict
+
+
+def _convert(option, raw, path, section):
+    text = raw.strip()
+    try:
+        if option.type is int:
+            return int(text)
+        if option.type is float:
+            return float(text)
+        return text
+    except ValueError:
+        raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected "
+                         f"{'an integer' if option.type is int else 'a number'}") from None
+
+
+def _read_section(parser, section, options, path):
+    known = {o.name.lower(): o for o in options}
+    values = {name: o.default for name, o in known.items()}
+    if parser.has_section(section):
+        for key, raw in parser.items(section):
+            if key not in known:
+                close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
+                hint = f"; did you mean {known[close[0]].name}?" if close else ""
+                raise UsageError(f"{path}: unknown option [{section}] {key}{hint}")
+            values[key] = _convert(known[key], raw, path, section)
+    return values
+
+
+def load(path):
+    """Parse and validate `path`; raise UsageError with a one-line reason on bad input."""
+    if not os.path.isfile(path):
+        raise UsageError(f"the .ini file {path} does not exist")
+    parser = configparser.ConfigParser(interpolation=None)
+    try:
+        parser.read(path)
+    except configparser.Error as err:
+        raise UsageError(f"{path}: {str(err).splitlines()[0]}") from None
+    for section in parser.sections():
+        if section not in SECTIONS and section != "TASK":
+            close = difflib.get_close_matches(section, list(SECTIONS) + ["TASK"], n=1)
+            hint = f"; did you mean [{close[0]}]?" if close else ""
+            raise UsageError(f"{path}: unknown section [{section}]{hint}")
+    adapt = _read_section(parser, "ADAPT", ADAPT_OPTIONS, path)
+    policy = _read_section(parser, "POLICY", POLICY_OPTIONS, path)
+    if not adapt["environment"]:
+        raise UsageError(f"{path}: [ADAPT] environment is missing (e.g. environment = CartPole-v1)")
+    task = dict(parser.items("TASK")) if parser.has_section("TASK") else {}
+    config = Config(path, Section(adapt), Section(policy), task)
+    _validate(config)
+    return config
+
+
+def _validate(config):
+    a, p, path = config.adapt, config.policy, config.path
+    checks = [
+        (a.maxmsteps > 0, "[ADAPT] maxmsteps must be positive"),
+        (a.samplesize >= 0, "[ADAPT] sampleSize must be >= 0"),
+        (a.noisestddev > 0, "[ADAPT] noiseStdDev must be positive"),
+        (a.nrobots >= 1, "[ADAPT] nrobots must be >= 1"),
+        (a.saveeach > 0, "[ADAPT] saveeach must be positive"),
+        (p.ntrials >= 1, "[POLICY] ntrials must be >= 1"),
+        (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
+        (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),
+        (p.nhiddens >= 0, "[POLICY] nhiddens must be >= 0"),
+        (p.nlayers >= 1, "[POLICY] nlayers must be >= 1"),
+        (p.architecture in (0, 1, 2, 3), "[POLICY] architecture must be 0, 1, 2 or 3"),
+        (p.afunction in (1, 2, 3, 4), "[POLICY] afunction must be 1, 2, 3 or 4"),
+        (p.out_type in (1, 2, 3, 4), "[POLICY] out_type must be 1, 2, 3 or 4"),
+        (p.winit in (0, 1, 2), "[POLICY] winit must be 0, 1 or 2"),
+        (p.action_noise in (0, 1, 2), "[POLICY] action_noise must be 0, 1 or 2"),
+        (1 <= p.nbins <= 20, "[POLICY] nbins must be between 1 and 20"),
+    ]
+    for ok, message in checks:
+        if not ok:
+            raise UsageError(f"{path}: {message}")

@@ -1,0 +1,167 @@
+"""What every evolutionary algorithm shares: evaluation bookkeeping, the generation loop,
+output files, checkpoints and resuming.
+
+An algorithm subclass implements `start()` (initial state), `generation()` (one
+generation; returns its stat row and console line), `state()`/`set_state()` (what its
+checkpoint must hold) and may add files through `extra_files()`.
+"""
+import os
+import time
+
+import numpy as np
+
+import files
+import seeding
+from errors import UsageError
+
+NO_FITNESS = -999999999.0
+
+
+class EvoAlgo:
+    name = "evoalgo"
+
+    def __init__(self, policy, config, seed, outdir="."):
+        self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
+        self.budget = int(round(config.adapt.maxmsteps * 1e6))
+        self.reset()
+
+    def reset(self):
+        """Bookkeeping for a new run (also between replications)."""
+        self.generation_count = 0
+        self.steps = 0
+        self.bestfit, self.bestsol = NO_FITNESS, None
+        self.bestgfit, self.bestgsol = NO_FITNESS, None
+        self.stats = []
+        self.elapsed_before = 0.0   # run time spent before the last resume
+
+    # --- evaluation --------------------------------------------------------------------
+    def evaluate(self, params, ntrials, episode_seed):
+        """Fitness of `params` over `ntrials` episodes; counts the steps used."""
+        self.policy.set_params(params)
+        fitness, steps = self.policy.rollout(ntrials, episode_seed)
+        self.steps += steps
+        return fitness
+
+    def posteval_seed(self):
+        return self.seed + seeding.POSTEVAL_OFFSET
+
+    def consider_best(self, fitness, params):
+        if fitness > self.bestfit:
+            self.bestfit = fitness
+            self.policy.set_params(params)
+            self.bestsol = self.policy.genotype()
+
+    def consider_bestg(self, fitness, params):
+        if fitness > self.bestgfit:
+            self.bestgfit = fitness
+            self.policy.set_params(params)
+            self.bestgsol = self.policy.genotype()
+
+    # --- the run ---------------------------------------------------------------------
+    def path(self, name):
+        return os.path.join(self.outdir, name.format(s=self.seed))
+
+    def run(self):
+        if not self.resume():
+            self.start()
+        print(self.header())
+        self.started = time.time()
+        last_save = time.time()
+        while self.steps < self.budget:
+            self.generation_count += 1
+            row, line = self.generation()
+            self.stats.append(row)
+            print(line, flush=True)
+            self.save_checkpoint()
+            if time.time() - last_save > self.config.adapt.saveeach * 60:
+                self.save()
+                last_save = time.time()
+        self.save()
+        minutes, seconds = divmod(int(self.runtime()), 60)
+        print(f"Simulation time: {minutes}m{seconds}s")
+
+    def runtime(self):
+        return self.elapsed_before + time.time() - self.started
+
+    def progress(self):
+        return f"Seed {self.seed} ({100.0 * self.steps / self.budget:.1f}%) gen {self.generation_count} " \
+               f"msteps {self.steps // 1000000}"
+
+    # --- files -------------------------------------------------------------------------
+    def save(self):
+        """The output files of the original toolkit, each written atomically."""
+        if self.bestsol is not None:
+            files.save_npy(self.path("bestS{s}.npy"), self.bestsol)
+        if self.bestgsol is not None:
+            files.save_npy(self.path("bestgS{s}.npy"), self.bestgsol)
+        files.save_npy(self.path("statS{s}.npy"), np.asarray(self.stats, dtype=np.float64).ravel())
+        for name, array in self.extra_files().items():
+            files.save_npy(self.path(name), array)
+        files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
+        print("save data", flush=True)
+
+    def extra_files(self):
+        return {}
+
+    # --- checkpoints -------------------------------------------------------------------
+    def checkpoint_path(self):
+        return self.path("checkpointS{s}.npz")
+
+    def save_checkpoint(self):
+        empty = np.zeros(0)
+        files.save_npz(
+            self.checkpoint_path(), algorithm=np.array(self.name),
+            nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
+            steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
+            bestfit=np.float64(self.bestfit), bestgfit=np.float64(self.bestgfit),
+            bestsol=empty if self.bestsol is None else self.bestsol,
+            bestgsol=empty if self.bestgsol is None else self.bestgsol,
+            stats=np.asarray(self.stats, dtype=np.float64),
+            **self.policy.normalization_state(), **self.state())
+
+    def resume(self):
+        """Continue from this seed's checkpoint if it holds an unfinished run."""
+        path = self.checkpoint_path()
+        if not os.path.exists(path):
+            return False
+        try:
+            ckpt = dict(np.load(path, allow_pickle=False))
+        except (OSError, ValueError) as err:
+            raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
+        if int(ckpt["steps"]) >= self.budget:
+            return False   # that run is complete: start a new one
+        if str(ckpt["algorithm"]) != self.name or int(ckpt["nparams"]) != self.policy.nparams:
+            raise UsageError(f"the checkpoint {path} is from another algorithm or network "
+                             f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); delete it "
+                             f"to start afresh")
+        self.generation_count = int(ckpt["generation"])
+        self.steps = int(ckpt["steps"])
+        self.elapsed_before = float(ckpt["runtime"])
+        self.bestfit, self.bestgfit = float(ckpt["bestfit"]), float(ckpt["bestgfit"])
+        self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
+        self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
+        self.stats = [row for row in ckpt["stats"]]
+        self.policy.set_normalization_state(ckpt)
+        self.set_state(ckpt)
+        print(f"Resuming seed {self.seed} after generation {self.generation_count} from {path} "
+              f"(delete it to start afresh)")
+        return True
+
+    # --- to be provided by each algorithm ---------------------------------------------
+    def start(self):
+        raise NotImplementedError
+
+    def generation(self):
+        raise NotImplementedError
+
+    def state(self):
+        return {}
+
+    def set_state(self, ckpt):
+        pass
+
+    def header(self):
+        return ""
+
+    def fit_line(self):
+        raise NotImplementedError

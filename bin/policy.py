@@ -1,0 +1,212 @@
+"""Policies: an evonet network plus the loop that runs it in one kind of environment.
+
+A Policy owns persistent observation/action buffers registered with the network (the
+network reads and writes them in place, no copies per step). `rollout` evaluates the
+current parameters over several episodes and returns (mean return, steps).
+
+Kinds: GymPolicy (Box actions), GymPolicyDiscr (discrete actions: argmax of the
+outputs), BulletPolicy (PyBullet locomotors, Box actions) and ErPolicy (the C++ Er
+tasks, which read and write the same buffers and can run a whole episode in C++).
+"""
+import numpy as np
+
+import net
+import seeding
+from errors import UsageError
+
+NORMALIZATION_EPISODE_PROBABILITY = 0.01
+
+
+class Policy:
+    def __init__(self, config, ninputs, noutputs, low, high, nrobots=1, heterogeneous=0):
+        p = config.policy
+        self.ninputs, self.noutputs, self.nrobots = ninputs, noutputs, nrobots
+        self.ntrials, self.nttrials, self.maxsteps = p.ntrials, p.nttrials, p.maxsteps
+        self.normalize = bool(p.normalize)
+        self.net = net.PyEvonet(nrobots, heterogeneous, ninputs, p.nhiddens * p.nlayers, noutputs,
+                                p.nlayers, p.nhiddens2, p.bias, p.architecture, p.afunction,
+                                p.out_type, p.winit, p.clip, p.normalize, p.action_noise,
+                                p.action_noise_range, p.wrange, p.nbins, low, high)
+        self.nparams = self.net.computeParameters()
+        self.params = np.zeros(self.nparams, dtype=np.float64)
+        self.ob = np.zeros(ninputs * nrobots, dtype=np.float32)
+        self.ac = np.zeros(noutputs * nrobots, dtype=np.float32)
+        nneurons = ninputs + p.nhiddens * p.nlayers + noutputs * p.nbins
+        self.nact = np.zeros(nneurons * nrobots, dtype=np.float64)
+        self.normvector = np.zeros(2 * ninputs, dtype=np.float64)
+        self.net.copyGenotype(self.params)
+        self.net.copyInput(self.ob)
+        self.net.copyOutput(self.ac)
+        self.net.copyNeuronact(self.nact)
+        if self.normalize:
+            self.net.copyNormalization(self.normvector)
+
+    def describe(self):
+        return (f"{self.net.description()}\nEvaluation: Episodes {self.ntrials} "
+                f"Test Episodes {self.nttrials} MaxSteps {self.maxsteps}")
+
+    # --- parameters ------------------------------------------------------------------
+    def reset(self, seed):
+        """Fresh initial weights drawn with `seed`, normalisation statistics cleared."""
+        self.net.seed(seed)
+        self.net.initWeights()
+        if self.normalize:
+            self.net.resetNormalizationVectors()
+
+    def set_params(self, x):
+        np.copyto(self.params, x)   # same buffer: the network keeps reading it
+
+    def genotype(self):
+        """What is saved: the parameters, then the normalisation means and stds if used."""
+        if self.normalize:
+            return np.concatenate([self.params, self.normvector])
+        return self.params.copy()
+
+    def load_genotype(self, values, source="the policy file"):
+        values = np.asarray(values, dtype=np.float64).ravel()
+        expected = self.nparams + (2 * self.ninputs if self.normalize else 0)
+        if values.size != expected:
+            extra = f" ({self.nparams} parameters + {2 * self.ninputs} normalisation values)" \
+                if self.normalize else ""
+            raise UsageError(f"{source} holds {values.size} values but this network needs "
+                             f"{expected}{extra}: check the [POLICY] options")
+        self.set_params(values[:self.nparams])
+        if self.normalize:
+            self.normvector[:] = values[self.nparams:expected]
+            self.net.setNormalizationVectors()
+
+    # --- normalisation -------------------------------------------------------------
+    def update_normalization(self):
+        if self.normalize:
+            self.net.updateNormalizationVectors()
+
+    def normalization_state(self):
+        if not self.normalize:
+            return {}
+        total, sumsq, count = self.net.getNormalizationStats()
+        return {"norm_sum": total, "norm_sumsq": sumsq, "norm_count": np.float64(count),
+                "norm_vector": self.normvector.copy()}
+
+    def set_normalization_state(self, state):
+        if self.normalize:
+            self.net.setNormalizationStats(state["norm_sum"], state["norm_sumsq"],
+                                           float(state["norm_count"]))
+            self.normvector[:] = state["norm_vector"]
+            self.net.setNormalizationVectors()
+
+    # --- evaluation ----------------------------------------------------------------
+    def rollout(self, ntrials, seed, collect=True, watcher=None, report=None):
+        """Mean return and total steps over `ntrials` episodes.
+
+        `seed` seeds the environment, the network's noise and the choice of the episodes
+        that feed the normalisation statistics (when `collect`). `watcher(trial, step,
+        reward, total)` is called after every step (rendering) and `report(trial, return,
+        steps)` after every episode, when given.
+        """
+        self.seed_episodes(seed)
+        picks = seeding.generator(seed, seeding.NORMALIZE).random(ntrials)
+        total_return, total_steps = 0.0, 0
+        for trial in range(ntrials):
+            gather = self.normalize and collect and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
+            if gather:
+                self.net.normphase(1)
+            episode_return, steps = self.episode(trial, watcher)
+            if gather:
+                self.net.normphase(0)
+            total_return += episode_return
+            total_steps += steps
+            if report:
+                report(trial, episode_return, steps)
+        return total_return / ntrials, total_steps
+
+    def seed_episodes(self, seed):
+        self.net.seed(seed)
+
+    def episode(self, trial, watcher):
+        raise NotImplementedError
+
+
+class GymPolicy(Policy):
+    """Gymnasium environments with continuous (Box) actions; actions are passed unclipped."""
+
+    def __init__(self, config, env, **kwargs):
+        self.env = env
+        space = env.action_space
+        super().__init__(config, int(np.prod(env.observation_space.shape)), int(np.prod(space.shape)),
+                         float(np.ravel(space.low)[0]), float(np.ravel(space.high)[0]), **kwargs)
+        self._next_seed = None
+
+    def seed_episodes(self, seed):
+        super().seed_episodes(seed)
+        self._next_seed = seed   # Gymnasium seeds the environment through its next reset
+
+    def action(self):
+        return self.ac
+
+    def episode(self, trial, watcher):
+        obs, _ = self.env.reset(seed=self._next_seed)
+        self._next_seed = None
+        self.net.resetNet()
+        total, steps = 0.0, 0
+        while steps < self.maxsteps:
+            self.ob[:] = np.ravel(obs)
+            self.net.updateNet()
+            obs, reward, terminated, truncated, _ = self.env.step(self.action())
+            total += reward
+            steps += 1
+            if watcher:
+                watcher(trial, steps, reward, total)
+            if terminated or truncated:
+                break
+        return total, steps
+
+
+class GymPolicyDiscr(GymPolicy):
+    """Gymnasium environments with discrete actions: the most active output wins."""
+
+    def __init__(self, config, env, **kwargs):
+        self.env = env
+        Policy.__init__(self, config, int(np.prod(env.observation_space.shape)),
+                        int(env.action_space.n), 0.0, 0.0, **kwargs)
+        self._next_seed = None
+
+    def action(self):
+        return int(np.argmax(self.ac))
+
+
+class BulletPolicy(GymPolicy):
+    """PyBullet locomotors: Box actions that the robot clips to [-1, 1] itself."""
+
+
+class ErPolicy(Policy):
+    """The C++ Er tasks. Observation and action buffers are shared by task and network."""
+
+    def __init__(self, config, env, nrobots=1, heterogeneous=0):
+        self.env = env
+        super().__init__(config, env.ninputs, env.noutputs, env.low, env.high,
+                         nrobots=nrobots, heterogeneous=heterogeneous)
+        self.done = np.zeros(1, dtype=np.int32)
+        env.copyObs(self.ob)
+        env.copyAct(self.ac)
+        env.copyDone(self.done)
+
+    def seed_episodes(self, seed):
+        super().seed_episodes(seed)
+        self.env.seed(seed)
+
+    def episode(self, trial, watcher):
+        if watcher is None:   # nothing watches each step: the whole episode runs in C++
+            total, steps = self.env.run_episode(self.net, self.maxsteps)
+            return total, steps
+        self.env.reset()
+        self.net.resetNet()
+        total, steps = 0.0, 0
+        while steps < self.maxsteps:
+            self.net.updateNet()
+            reward = self.env.step()
+            total += reward
+            steps += 1
+            watcher(trial, steps, reward, total)
+            if self.done[0]:
+                break
+        return total, steps
