@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace evo {
@@ -14,6 +15,9 @@ public:
            int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
            int wInit, int clip, int normalize, int randAct, double randActR, double wrange,
            int nbins, double low, double high);
+    // Not copyable: the object holds pointers into its own storage and caller buffers.
+    Evonet(const Evonet&) = delete;
+    Evonet& operator=(const Evonet&) = delete;
 
     int computeParameters() const;
 
@@ -44,8 +48,63 @@ public:
     int noutputs() const;        // actions per network
     int nneurons() const;        // per network: ninputs + nhiddens + noutputs*nbins
 
+    // Extra read-only accessors (not in the original interface).
+    int nhiddens() const;        // per network, all hidden layers together
+    int noutputNeurons() const;  // per network: noutputs * nbins
+    // One line such as "Network 4->10->2 fully recurrent with bias hidden:tanh output:linear
+    // init:xavier"; the wrapper prints it, as the reference did on construction.
+    std::string description() const;
+    // Range fixes applied to the constructor arguments, one per line (empty if none).
+    std::string warnings() const;
+
 private:
-    // implementation's choice
+    // Which update routine runs; the parameter layout follows from it (see evonet.cpp).
+    enum class Arch { FeedForward, Recurrent, FullyRecurrent, Lstm };
+
+    // configuration after the range fixes
+    int nnets_, hetero_, nin_, nhid_, nact_, nbins_, nout_, nneur_;
+    int bias_, actHid_, actOut_, outType_, wInit_, clip_, normalize_, randAct_;
+    Arch arch_;
+    double randActR_, wrange_, low_, high_;
+    std::vector<int> layers_;        // FF hidden layer sizes (one entry per layer, may be empty)
+    std::string warnings_;
+
+    // parameter layout of one network (offsets into its slice of the genotype)
+    int nsingle_;                    // parameters of one network
+    // A weight block: `rows` rows of `rowLen` contiguous weights (receiver-major). For the
+    // LSTM block a row is one gate of one receiver, so rows = 4 * nhid.
+    struct Block {
+        int offset, rows, rowLen;
+        double xavierStd;            // winit 0 standard deviation
+    };
+    std::vector<Block> blocks_;      // table order of spec section 3
+    int offLogstd_;                  // first log-std (randAct 2)
+
+    // buffers registered by the caller
+    double* genotype_ = nullptr;
+    float* input_ = nullptr;
+    float* output_ = nullptr;
+    double* act_ = nullptr;          // registered neuronact buffer, or ownAct_ until one is given
+    double* normvec_ = nullptr;
+    std::vector<double> ownAct_;
+    std::vector<double> cell_;       // LSTM cell states, nhid per network
+    std::vector<double> net_;        // scratch net inputs of one network
+
+    // observation normalisation (shared by all networks)
+    int normphase_ = 0;
+    double count_;
+    std::vector<double> sum_, sumsq_, mean_, std_;
+
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> gauss_;
+
+    void buildLayout();
+    void prepareInputs(float* x, double* a);
+    void updateFeedForward(const double* p, double* a);
+    void updateRecurrent(const double* p, double* a);
+    void updateFullyRecurrent(const double* p, double* a);
+    void updateLstm(const double* p, double* a, double* cell);
+    void writeActions(const double* p, const double* a, float* y);
 };
 
 }  // namespace evo
