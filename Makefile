@@ -1,0 +1,25 @@
+# Two commands set everything up on a fresh machine (Python >= 3.10, a C++ compiler, make):
+#   make demo   installs into ./venv and evolves a CartPole controller (xcartpole/, seed 11)
+#   make test   installs into ./venv and runs the test suite
+VENV ?= venv
+PYTHON = $(VENV)/bin/python
+SOURCES = setup.py pyproject.toml $(shell find lib -name '*.cpp' -o -name '*.h' -o -name '*.pyx' -o -name '*.pxd')
+
+.PHONY: install demo test bench
+
+install: $(VENV)/.installed
+
+$(VENV)/.installed: $(SOURCES)
+	test -x $(PYTHON) || python3 -m venv $(VENV)
+	$(PYTHON) -m pip install --upgrade pip
+	$(PYTHON) -m pip install -e ".[test]"
+	touch $@
+
+demo: install
+	cd xcartpole && ../$(PYTHON) ../bin/es.py -f cartpole.ini -s 11 && ../$(PYTHON) ../bin/es.py -f cartpole.ini -s 11 -t bestgS11.npy
+
+test: install
+	$(PYTHON) -m pytest
+
+bench: install
+	for b in tests/bench/bench_*.py; do $(PYTHON) $$b; done

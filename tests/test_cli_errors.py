@@ -1,0 +1,72 @@
+"""Bad input to es.py: one clear line on stderr, exit status 2, never a traceback."""
+import numpy as np
+import pytest
+
+from conftest import run_es, write_ini
+
+CARTPOLE = """[ADAPT]
+environment = CartPole-v1
+maxmsteps = 0.002
+sampleSize = 2
+[POLICY]
+nhiddens = 3
+bias = 1
+"""
+
+
+def assert_clean_error(result, *words):
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("args, words", [
+    ([], None),                                          # help, exit 0
+    (["-s", "3"], ["-f FILE.ini"]),
+    (["-f", "missing.ini"], ["missing.ini", "does not exist"]),
+    (["-f", "test.ini", "-s", "0"], ["seed greater than 0"]),
+    (["-f", "test.ini", "-s", "x"], ["-s expects an integer"]),
+    (["-f", "test.ini", "-a", "Foo"], ["unknown algorithm 'Foo'", "Salimans"]),
+    (["-f", "test.ini", "-q"], ["unrecognised argument '-q'"]),
+    (["-f", "test.ini", "-t", "nothere.npy"], ["nothere.npy", "does not exist"]),
+    (["-f", "test.ini", "-d", "nofolder"], ["nofolder", "does not exist"]),
+    (["-f", "test.ini", "-t", "-o", "movie.avi"], [".gif or .mp4"]),
+])
+def test_command_line_errors(workdir, args, words):
+    write_ini(workdir, CARTPOLE)
+    result = run_es(args, workdir)
+    if words is None:
+        assert result.returncode == 0 and "-f FILE" in result.stdout
+    else:
+        assert_clean_error(result, *words)
+
+
+@pytest.mark.parametrize("extra, words", [
+    ("sampelSize = 3\n", ["test.ini", "[ADAPT] sampelsize", "did you mean sampleSize"]),
+    ("environment = NoSuchEnv-v9\n", ["unknown environment 'NoSuchEnv-v9'"]),
+    ("algo = xNES\n", ["unknown algorithm 'xNES'"]),
+])
+def test_ini_errors(workdir, extra, words):
+    text = CARTPOLE.replace("[POLICY]", extra + "[POLICY]")
+    if extra.startswith("environment"):
+        text = text.replace("environment = CartPole-v1\n", "")
+    write_ini(workdir, text)
+    assert_clean_error(run_es(["-f", "test.ini"], workdir), *words)
+
+
+def test_policy_file_of_wrong_size_says_both_numbers(workdir):
+    write_ini(workdir, CARTPOLE)
+    # CartPole: 4 inputs, 3 hidden, 2 outputs, biases -> 3*4 + 2*3 + 3 + 2 = 23 parameters
+    np.save(f"{workdir}/wrong.npy", np.zeros(17))
+    result = run_es(["-f", "test.ini", "-t", "wrong.npy"], workdir)
+    assert_clean_error(result, "wrong.npy", "17", "23")
+
+
+def test_policy_file_that_is_not_a_genotype(workdir):
+    write_ini(workdir, CARTPOLE)
+    with open(f"{workdir}/junk.npy", "w") as f:
+        f.write("not numpy")
+    assert_clean_error(run_es(["-f", "test.ini", "-t", "junk.npy"], workdir), "junk.npy")

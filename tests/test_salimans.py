@@ -1,0 +1,129 @@
+"""OpenAI-ES: ranks, Adam and one whole generation checked against a hand computation."""
+import math
+import types
+
+import numpy as np
+import pytest
+
+from fake_policy import QuadraticPolicy
+from salimans import Adam, Salimans, centered_ranks
+
+
+def make_config(**adapt):
+    values = dict(maxmsteps=1.0, samplesize=3, stepsize=0.01, noisestddev=0.02, wdecay=0,
+                  sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
+    values.update(adapt)
+    return types.SimpleNamespace(adapt=types.SimpleNamespace(**values), path="test.ini")
+
+
+def test_centered_ranks_by_hand():
+    # ascending order: 1 (index 1), 1 (index 3, tie ranks above index 1), 2, 3
+    assert centered_ranks(np.array([3.0, 1.0, 2.0, 1.0])).tolist() == pytest.approx(
+        [3 / 3 - 0.5, 0 / 3 - 0.5, 2 / 3 - 0.5, 1 / 3 - 0.5])
+
+
+def test_adam_first_steps_by_hand():
+    adam = Adam(2, stepsize=0.1)
+    g = np.array([0.5, -2.0])
+    step = adam.step(g)
+    # t = 1: m = 0.1 g, v = 0.001 g^2, a = 0.1 sqrt(0.001) / 0.1 -> step = -0.1 sign(g) (up to eps)
+    assert step == pytest.approx(-0.1 * np.sign(g), rel=1e-6)
+    step2 = adam.step(g)
+    m, v = 0.1 * g * 0.9 + 0.1 * g, 0.001 * g * g * 0.999 + 0.001 * g * g
+    a = 0.1 * math.sqrt(1 - 0.999 ** 2) / (1 - 0.9 ** 2)
+    assert step2 == pytest.approx(-a * m / (np.sqrt(v) + 1e-8))
+
+
+def expected_generation(policy, theta, seed, t, pairs, sigma, stepsize, wdecay):
+    """The update of algorithms.md written out with loops, independently of salimans.py."""
+    noise = [np.random.default_rng(np.random.SeedSequence([seed, 1, t, b])).standard_normal(len(theta))
+             for b in range(pairs)]
+    fitness = []
+    for b in range(pairs):
+        fitness.append(policy.fitness(theta + sigma * noise[b]))
+        fitness.append(policy.fitness(theta - sigma * noise[b]))
+    order = sorted(range(len(fitness)), key=lambda i: (fitness[i], i))
+    utility = [0.0] * len(fitness)
+    for rank, index in enumerate(order):
+        utility[index] = rank / (len(fitness) - 1) - 0.5
+    gradient = sum((utility[2 * b] - utility[2 * b + 1]) * noise[b] for b in range(pairs))
+    gradient = gradient / (2 * pairs * sigma)
+    direction = -gradient + (0.005 * theta if wdecay else 0.0)
+    m, v = 0.1 * direction, 0.001 * direction ** 2
+    a = stepsize * math.sqrt(1 - 0.999) / (1 - 0.9)
+    return theta - a * m / (np.sqrt(v) + 1e-8), fitness
+
+
+@pytest.mark.parametrize("wdecay", [0, 1])
+def test_one_generation_matches_the_equations(tmp_path, wdecay):
+    policy = QuadraticPolicy(6, ntrials=2, nttrials=3)
+    policy.set_params(np.linspace(-1, 1, 6))
+    algo = Salimans(policy, make_config(wdecay=wdecay), seed=7, outdir=str(tmp_path))
+    algo.start()
+    theta0 = algo.theta.copy()
+    algo.generation_count = 1
+    row, line = algo.generation()
+    expected, fitness = expected_generation(policy, theta0, 7, 1, 3, 0.02, 0.01, wdecay)
+    assert algo.theta == pytest.approx(expected, rel=1e-12, abs=1e-15)
+    centroid = policy.fitness(theta0)
+    # 6 samples x 2 episodes + centroid 2 episodes + post-evaluation 3 episodes, 10 steps each
+    assert algo.steps == (6 * 2 + 2 + 3) * 10
+    assert row[0] == algo.steps and row[3] == pytest.approx(np.mean(fitness))
+    assert row[4] == pytest.approx(centroid) and row[5] == pytest.approx(max(fitness))
+    assert algo.bestfit == pytest.approx(max(fitness + [centroid]))
+    assert line.startswith("Seed 7 (0.0%) gen 1 msteps 0 bestfit")
+
+
+def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
+    policy = QuadraticPolicy(4)
+    algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
+    algo.start()
+    algo.generation_count = 1
+    algo.generation()
+    seeds = [s for _, _, s in policy.seeds]
+    assert seeds[0] == seeds[1] and seeds[2] == seeds[3] and seeds[0] != seeds[2]
+    assert len(set(seeds[:7])) == 4          # 3 pairs + the centroid
+    assert seeds[-1] == 7 + 100000 and policy.seeds[-1][1] == 2   # nttrials episodes
+
+
+def test_sameenvcond_gives_every_candidate_the_generation_seed(tmp_path):
+    policy = QuadraticPolicy(4)
+    algo = Salimans(policy, make_config(sameenvcond=1), seed=7, outdir=str(tmp_path))
+    algo.start()
+    algo.generation_count = 5
+    algo.generation()
+    assert [s for _, _, s in policy.seeds[:-1]] == [7 + 5] * 7
+
+
+def test_posteval_picks_centroid_only_when_strictly_better(tmp_path):
+    policy = QuadraticPolicy(4)
+    policy.set_params(policy.target)            # the centroid is the optimum
+    algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
+    algo.start()
+    algo.generation_count = 1
+    algo.generation()
+    assert np.array_equal(policy.seeds[-1][0], policy.target)
+
+
+def test_evalcenter_zero_skips_the_centroid(tmp_path):
+    policy = QuadraticPolicy(4)
+    algo = Salimans(policy, make_config(evalcenter=0), seed=7, outdir=str(tmp_path))
+    algo.start()
+    algo.generation_count = 1
+    row, _ = algo.generation()
+    assert len(policy.seeds) == 6 + 1 and math.isnan(row[4])
+
+
+def test_sample_size_zero_uses_the_default_rule(tmp_path):
+    algo = Salimans(QuadraticPolicy(1000), make_config(samplesize=0), seed=1, outdir=str(tmp_path))
+    assert algo.pairs == 4 + int(3 * math.log(1000))
+
+
+def test_fractional_budget_is_respected(tmp_path):
+    policy = QuadraticPolicy(4, steps_per_episode=100)
+    algo = Salimans(policy, make_config(maxmsteps=0.005), seed=2, outdir=str(tmp_path))
+    algo.run()
+    # each generation: 6 samples + centroid (1 episode) + post-evaluation (2): 900 steps
+    assert algo.budget == 5000 and algo.generation_count == 6 and algo.steps == 5400
+    saved = np.load(tmp_path / "statS2.npy").reshape(-1, 6)
+    assert saved.shape == (6, 6) and saved[-1, 0] == 5400
