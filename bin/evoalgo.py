@@ -42,8 +42,27 @@ class EvoAlgo:
         self.steps += steps
         return fitness
 
-    def posteval_seed(self):
-        return self.seed + seeding.POSTEVAL_OFFSET
+    def episode_seed(self, t, index):
+        """Episodes of candidate (or antithetic pair) `index` in generation t."""
+        if self.config.adapt.sameenvcond == 1:
+            return self.seed + t
+        return seeding.derive(self.seed, seeding.EPISODES, t, index)
+
+    def evaluate_population(self, population, t):
+        """Fitness of each row of `population`, each on its own episodes."""
+        fitness = np.empty(len(population))
+        for i, params in enumerate(population):
+            fitness[i] = self.evaluate(params, self.policy.ntrials, self.episode_seed(t, i))
+            self.consider_best(fitness[i], params)
+        return fitness
+
+    def post_evaluate(self, params):
+        """Fitness on nttrials fixed episodes (seed + 100000), the same every generation."""
+        if self.policy.nttrials <= 0:
+            return float("nan")
+        gfit = self.evaluate(params, self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET)
+        self.consider_bestg(gfit, params)
+        return gfit
 
     def consider_best(self, fitness, params):
         if fitness > self.bestfit:

@@ -66,17 +66,12 @@ class Salimans(EvoAlgo):
                 f"stepsize {a.stepsize:g} noiseStdDev {self.sigma:g} wdecay {a.wdecay} "
                 f"sameEnvCond {a.sameenvcond} nparams {self.policy.nparams}")
 
-    def episode_seed(self, t, index):
-        """Episodes of pair `index` (index = B: the centroid) in generation t."""
-        if self.config.adapt.sameenvcond == 1:
-            return self.seed + t
-        return seeding.derive(self.seed, seeding.EPISODES, t, index)
-
     def perturbations(self, t):
         """One row per pair; any row can be regenerated alone from (seed, t, row)."""
-        n = self.policy.nparams
-        return np.stack([seeding.generator(self.seed, seeding.NOISE, t, b).standard_normal(n)
-                         for b in range(self.pairs)])
+        noise = np.empty((self.pairs, self.policy.nparams))
+        for b in range(self.pairs):
+            seeding.generator(self.seed, seeding.NOISE, t, b).standard_normal(out=noise[b])
+        return noise
 
     def generation(self):
         t, B, sigma, policy = self.generation_count, self.pairs, self.sigma, self.policy
@@ -84,16 +79,18 @@ class Salimans(EvoAlgo):
         policy.update_normalization()
         noise = self.perturbations(t)
         fitness = np.empty(2 * B)
+        candidate = np.empty_like(self.theta)
         for b in range(B):
             for k, sign in enumerate((1.0, -1.0)):
-                candidate = self.theta + sign * sigma * noise[b]
+                np.multiply(noise[b], sign * sigma, out=candidate)
+                candidate += self.theta
                 fitness[2 * b + k] = self.evaluate(candidate, ntrials, self.episode_seed(t, b))
                 self.consider_best(fitness[2 * b + k], candidate)
         best_index = int(np.argmax(fitness))
         bestsam = fitness[best_index]
 
         centroidfit = float("nan")
-        if self.config.adapt.evalcenter:
+        if self.config.adapt.evalcenter:   # its episodes: those of a pair index after the last
             centroidfit = self.evaluate(self.theta, ntrials, self.episode_seed(t, B))
             self.consider_best(centroidfit, self.theta)
         if policy.nttrials > 0:
@@ -102,8 +99,7 @@ class Salimans(EvoAlgo):
             else:
                 b, k = divmod(best_index, 2)
                 candidate = self.theta + (1.0 if k == 0 else -1.0) * sigma * noise[b]
-            gfit = self.evaluate(candidate, policy.nttrials, self.posteval_seed())
-            self.consider_bestg(gfit, candidate)
+            self.post_evaluate(candidate)
 
         utilities = centered_ranks(fitness)
         weights = utilities[0::2] - utilities[1::2]

@@ -9,13 +9,14 @@ import numpy as np
 class QuadraticPolicy:
     """fitness = -|params - target|^2; every rollout uses `steps_per_episode` steps."""
 
-    def __init__(self, nparams, ntrials=1, nttrials=2, steps_per_episode=10, seed=0):
+    def __init__(self, nparams, ntrials=1, nttrials=2, steps_per_episode=10, seed=0, record=True):
         self.nparams, self.ntrials, self.nttrials = nparams, ntrials, nttrials
         self.normalize = False
         self.steps_per_episode = steps_per_episode
         self.target = np.random.default_rng(seed).standard_normal(nparams)
         self.params = np.zeros(nparams)
-        self.seeds = []   # (params copy, ntrials, seed) of every rollout, in order
+        self.record = record
+        self.seeds = []   # (params copy, ntrials, seed) of every rollout, in order, if record
 
     def set_params(self, x):
         np.copyto(self.params, x)
@@ -27,6 +28,8 @@ class QuadraticPolicy:
         return -float(np.sum((x - self.target) ** 2))
 
     def rollout(self, ntrials, seed, collect=True, watcher=None, report=None):
+        if not self.record:   # benchmarks: a rollout that costs nothing
+            return 0.0, ntrials * self.steps_per_episode
         self.seeds.append((self.params.copy(), ntrials, seed))
         return self.fitness(self.params), ntrials * self.steps_per_episode
 

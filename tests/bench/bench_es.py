@@ -1,0 +1,43 @@
+"""Per-generation cost of the OpenAI-ES machinery (everything but the episodes).
+
+Uses a policy whose rollout costs nothing, so the time is the perturbations, candidate
+vectors, ranks, gradient, Adam step and checkpoint. Target: under 50 ms for 100,000
+parameters with 20 pairs.
+
+    python3 tests/bench/bench_es.py
+"""
+import os
+import sys
+import tempfile
+import time
+import types
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:0] = [os.path.join(HERE, "..", "..", "bin"), os.path.join(HERE, "..")]
+
+from fake_policy import QuadraticPolicy  # noqa: E402
+from salimans import Salimans  # noqa: E402
+
+
+def per_generation_ms(nparams, pairs=20, generations=10):
+    adapt = types.SimpleNamespace(maxmsteps=1e9, samplesize=pairs, stepsize=0.01, noisestddev=0.02,
+                                  wdecay=1, sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
+    config = types.SimpleNamespace(adapt=adapt, path="bench")
+    with tempfile.TemporaryDirectory() as folder:
+        algo = Salimans(QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
+        algo.start()
+        algo.started = time.time()
+        best = float("inf")
+        for g in range(1, generations + 1):
+            algo.generation_count = g
+            t0 = time.perf_counter()
+            algo.stats.append(algo.generation()[0])
+            algo.save_checkpoint()
+            best = min(best, time.perf_counter() - t0)
+    return best * 1000
+
+
+if __name__ == "__main__":
+    for n in (1000, 100000):
+        print(f"OpenAI-ES overhead, {n:>6} parameters, 20 pairs: {per_generation_ms(n):7.2f} ms/generation "
+              f"(target < 50 ms at 100,000)")
