@@ -1,0 +1,194 @@
+"""Evolution-friendly variants of the PyBullet locomotors.
+
+The stock rewards of pybullet-envs-gymnasium add an alive bonus and motor costs
+that help gradient-based reinforcement learning but let an evolved walker score
+well by standing still. The classes below reuse the stock robots, scenes and
+observations unchanged and replace only the step: reward and termination.
+
+Shared definitions (all per step of 4 physics sub-steps, dt = 0.0165 s):
+
+* ``progress``: increase of the potential ``-distance_to_target / dt``, where the
+  distance is measured in the xy plane from the mean position of the robot's
+  parts to a target 1 km ahead on +x. (As in the stock code, the floor is one
+  of the parts that enter the mean.)
+* ``joints_at_limit``: number of joints whose position, rescaled to [-1, 1]
+  between its limits, exceeds 0.99 in absolute value.
+* ``z`` and ``pitch``: height and pitch of the torso.
+* ground contacts of the feet are measured after the physics step that the
+  reward is for (the stock code judged termination on the previous step's
+  contacts); the observation keeps the stock layout.
+
+| env | reward | terminated when |
+|-----|--------|-----------------|
+| Hopper, Walker2D | progress | z <= 0.8 or abs(pitch) >= 1.0 |
+| HalfCheetah | progress - 0.1 joints_at_limit | z < 0.3, abs(pitch) > 1.0, or a thigh or shin touches the ground |
+| Ant | progress + 0.01 - 0.01 mean(a^2) - 0.1 joints_at_limit | z <= 0.26 |
+| Humanoid | progress' + 1 + feet - 0.1 joints_at_limit - 0.1 angle_to_target^2 | z <= 0.78 |
+
+Humanoid: progress' is progress clipped to [-1, 1] during the first 200 steps of
+an episode; feet is -1 when no foot touches the ground, -0.33 when both do and 0
+with one; initial joint positions are drawn from U(-0.03, 0.03) instead of
+U(-0.1, 0.1), which avoids starting in self-collision.
+
+Every episode also terminates if the observation stops being finite.
+"""
+import numpy as np
+from pybullet_envs_gymnasium.gym_locomotion_envs import (
+    AntBulletEnv,
+    HalfCheetahBulletEnv,
+    HopperBulletEnv,
+    HumanoidBulletEnv,
+    Walker2DBulletEnv,
+)
+from pybullet_envs_gymnasium.robot_locomotors import Humanoid
+
+JOINT_LIMIT_COST = 0.1
+
+
+def wrap_angle(angle):
+    """Angle in (-pi, pi]."""
+    return float(np.arctan2(np.sin(angle), np.cos(angle)))
+
+
+class EvolutionStepMixin:
+    """Physics step shared by the evolution-friendly envs; subclasses define
+    ``reward_terms(action, progress)`` (a dict of named terms that sum to the
+    reward) and ``has_fallen()``."""
+
+    reward_summary = ""
+
+    def reset(self, seed=None, options=None):
+        _, info = super().reset(seed=seed, options=options)
+        # The stock reset reads the part positions before PyBullet has refreshed them
+        # after the joints were re-drawn, so its start potential is off and the first
+        # step's progress with it. Read the state again now that it is current.
+        state = self.robot.calc_state()
+        self.potential = self.robot.calc_potential()
+        self.episode_steps = 0
+        self.angle_to_target = self._current_angle_to_target()
+        return state.astype(np.float32), info
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64)
+        self.robot.apply_action(action)
+        self.scene.global_step()
+        state = self.robot.calc_state()  # also updates body_xyz and joints_at_limit
+        self._update_feet_contact()
+
+        previous_potential = self.potential
+        self.potential = self.robot.calc_potential()
+        progress = float(self.potential - previous_potential)
+        self.episode_steps += 1
+        self.angle_to_target = self._current_angle_to_target()
+
+        terms = self.reward_terms(action, progress)
+        reward = float(sum(terms.values()))
+        terminated = bool(self.has_fallen()) or not bool(np.isfinite(state).all())
+        self.rewards = list(terms.values())
+        self.reward += reward
+        return state, reward, terminated, False, {"reward_terms": terms}
+
+    # robot state used by the rules ---------------------------------------------------
+
+    def torso_height(self):
+        return float(self.robot.body_xyz[2])
+
+    def torso_pitch(self):
+        return float(self.robot.body_rpy[1])
+
+    def joint_limit_cost(self):
+        return -JOINT_LIMIT_COST * float(self.robot.joints_at_limit)
+
+    def feet_on_ground(self):
+        """Names of the robot's tracked parts that touch the ground now."""
+        return [name for name, contact in zip(self.robot.foot_list, self.robot.feet_contact) if contact]
+
+    def _update_feet_contact(self):
+        for i, foot in enumerate(self.robot.feet):
+            touched = {(c[2], c[4]) for c in foot.contact_list()}  # (other body, other link)
+            self.robot.feet_contact[i] = 1.0 if touched & self.ground_ids else 0.0
+
+    def _current_angle_to_target(self):
+        return wrap_angle(self.robot.walk_target_theta - self.robot.body_rpy[2])
+
+
+class EvoHopperEnv(EvolutionStepMixin, HopperBulletEnv):
+    reward_summary = "reward = progress; terminated when z <= 0.8 or |pitch| >= 1.0"
+
+    def reward_terms(self, action, progress):
+        return {"progress": progress}
+
+    def has_fallen(self):
+        return self.torso_height() <= 0.8 or abs(self.torso_pitch()) >= 1.0
+
+
+class EvoWalker2DEnv(EvolutionStepMixin, Walker2DBulletEnv):
+    reward_summary = "reward = progress; terminated when z <= 0.8 or |pitch| >= 1.0"
+
+    def reward_terms(self, action, progress):
+        return {"progress": progress}
+
+    def has_fallen(self):
+        return self.torso_height() <= 0.8 or abs(self.torso_pitch()) >= 1.0
+
+
+class EvoHalfCheetahEnv(EvolutionStepMixin, HalfCheetahBulletEnv):
+    reward_summary = ("reward = progress - 0.1 joints_at_limit; terminated when z < 0.3, "
+                      "|pitch| > 1.0 or a thigh or shin touches the ground")
+    FORBIDDEN_CONTACTS = ("fshin", "fthigh", "bshin", "bthigh")
+
+    def reward_terms(self, action, progress):
+        return {"progress": progress, "joints_at_limit": self.joint_limit_cost()}
+
+    def has_fallen(self):
+        if self.torso_height() < 0.3 or abs(self.torso_pitch()) > 1.0:
+            return True
+        return any(name in self.FORBIDDEN_CONTACTS for name in self.feet_on_ground())
+
+
+class EvoAntEnv(EvolutionStepMixin, AntBulletEnv):
+    reward_summary = ("reward = progress + 0.01 - 0.01 mean(a^2) - 0.1 joints_at_limit; "
+                      "terminated when z <= 0.26")
+
+    def reward_terms(self, action, progress):
+        return {"progress": progress, "alive": 0.01,
+                "action_cost": -0.01 * float(np.mean(np.square(action))),
+                "joints_at_limit": self.joint_limit_cost()}
+
+    def has_fallen(self):
+        return self.torso_height() <= 0.26
+
+
+class NarrowStartHumanoid(Humanoid):
+    """Stock humanoid whose joints start in U(-0.03, 0.03) rather than U(-0.1, 0.1)."""
+
+    initial_joint_halfrange = 0.03
+
+    def robot_specific_reset(self, bullet_client):
+        super().robot_specific_reset(bullet_client)  # draws the stock start, sets up motors
+        r = self.initial_joint_halfrange
+        for joint in self.ordered_joints:  # redraw before any physics step has run
+            joint.reset_current_position(self.np_random.uniform(low=-r, high=r), 0)
+
+
+class EvoHumanoidEnv(EvolutionStepMixin, HumanoidBulletEnv):
+    reward_summary = ("reward = progress (clipped to [-1, 1] for 200 steps) + 1 + feet "
+                      "- 0.1 joints_at_limit - 0.1 angle_to_target^2; terminated when z <= 0.78")
+    CLIPPED_PROGRESS_STEPS = 200
+
+    def __init__(self, render_mode=None):
+        super().__init__(robot=NarrowStartHumanoid(), render_mode=render_mode)
+
+    def feet_term(self):
+        touching = len(self.feet_on_ground())
+        return {0: -1.0, 1: 0.0}.get(touching, -0.33)
+
+    def reward_terms(self, action, progress):
+        if self.episode_steps <= self.CLIPPED_PROGRESS_STEPS:
+            progress = float(np.clip(progress, -1.0, 1.0))
+        return {"progress": progress, "alive": 1.0, "feet": self.feet_term(),
+                "joints_at_limit": self.joint_limit_cost(),
+                "angle": -0.1 * self.angle_to_target ** 2}
+
+    def has_fallen(self):
+        return self.torso_height() <= 0.78
