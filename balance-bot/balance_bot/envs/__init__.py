@@ -1,0 +1,3 @@
+from balance_bot.envs.balancebot_env import BalancebotEnv
+
+__all__ = ["BalancebotEnv"]
