@@ -96,3 +96,18 @@ def test_without_bias_net_inputs_restart_every_step():
     assert outs == [outs[0]] * 5
     # h = [0.1*1+0.2*2, 0.3+0.8, 0.5+1.2] = [0.5, 1.1, 1.7]; o = 0.7*0.5+0.8*1.1+0.9*1.7
     assert outs[0] == pytest.approx(0.35 + 0.88 + 1.53, abs=1e-6)
+
+
+@pytest.mark.parametrize("out_type", [1, 2])
+def test_activation_functions_over_a_wide_range(out_type):
+    # 401 outputs of a 1-input linear layer: net input = weight, from -60 to 60
+    net_inputs = np.linspace(-60.0, 60.0, 401)
+    rig = Rig(ninputs=1, nhiddens=0, noutputs=net_inputs.size, bias=0, outType=out_type)
+    rig.genotype[:] = net_inputs
+    _, act = rig.step([1.0])
+    if out_type == 1:
+        expected = 1.0 / (1.0 + np.exp(-net_inputs))
+    else:
+        e = np.exp(-2.0 * net_inputs)
+        expected = np.where(np.abs(net_inputs) > 10, np.sign(net_inputs), (1 - e) / (1 + e))
+    np.testing.assert_allclose(act[1:], expected, rtol=1e-14, atol=1e-300)

@@ -18,6 +18,7 @@
 //                              biases stay allocated (layout of the original) but unused.
 // Senders that are updated later in the step contribute their previous-step activation.
 #include "evonet.h"
+#include "evonet_kernels.h"
 
 #include <cmath>
 #include <cstring>
@@ -28,58 +29,11 @@ namespace evo {
 
 namespace {
 
-constexpr int kCopy = 0, kLogistic = 1, kTanh = 2, kLinear = 3, kBinary = 4;
-
-// tanh written as in the original, saturating exactly beyond |a| > 10.
-inline double tanhRef(double a) {
-    if (a > 10.0) return 1.0;
-    if (a < -10.0) return -1.0;
-    const double e = std::exp(-2.0 * a);
-    return (1.0 - e) / (1.0 + e);
-}
-
-inline double logistic(double a) { return 1.0 / (1.0 + std::exp(-a)); }
-
-// Four independent partial sums: a fixed, deterministic summation order that the
-// compiler can keep in vector registers without reassociating anything itself.
-inline double dot(const double* w, const double* x, int n) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    int i = 0;
-    for (; i + 4 <= n; i += 4) {
-        s0 += w[i] * x[i];
-        s1 += w[i + 1] * x[i + 1];
-        s2 += w[i + 2] * x[i + 2];
-        s3 += w[i + 3] * x[i + 3];
-    }
-    for (; i < n; ++i) s0 += w[i] * x[i];
-    return (s0 + s1) + (s2 + s3);
-}
-
-// net[r] (+)= W[r, :] . x for r < rows; W is rows x cols, row-major.
-inline void matvecAdd(const double* w, const double* x, int rows, int cols, double* net) {
-    for (int r = 0; r < rows; ++r) net[r] += dot(w + static_cast<long>(r) * cols, x, cols);
-}
+using namespace kernels;
 
 inline void setBias(const double* bias, int n, double* net) {
     if (bias) std::memcpy(net, bias, sizeof(double) * n);
     else std::memset(net, 0, sizeof(double) * n);
-}
-
-// out[r] = f(net[r]); the switch sits outside the loop so linear costs nothing.
-void activate(int code, const double* net, double* out, int n) {
-    switch (code) {
-    case kLogistic:
-        for (int r = 0; r < n; ++r) out[r] = logistic(net[r]);
-        break;
-    case kTanh:
-        for (int r = 0; r < n; ++r) out[r] = tanhRef(net[r]);
-        break;
-    case kBinary:
-        for (int r = 0; r < n; ++r) out[r] = net[r] >= 0.5 ? 1.0 : -1.0;
-        break;
-    default:  // copy, linear
-        if (out != net) std::memcpy(out, net, sizeof(double) * n);
-    }
 }
 
 const char* activationName(int code) {
@@ -312,21 +266,38 @@ void Evonet::updateFullyRecurrent(const double* p, double* a) {
 
 void Evonet::updateLstm(const double* p, double* a, double* cell) {
     const int I = nin_, H = nhid_, O = nout_, Z = I + H;
-    double* gates = net_.data();  // 4 per hidden unit: forget, input, output, candidate
-    const double* w = p + blocks_[0].offset;
-    for (int g = 0; g < 4 * H; ++g) gates[g] = dot(w + static_cast<long>(g) * Z, a, Z);
+    // Gate net inputs, gate-major (forget[H], input[H], output[H], candidate[H]) so the
+    // element-wise part below runs over unit-stride arrays.
+    double* gf = net_.data();
+    double* gi = gf + H;
+    double* go = gi + H;
+    double* gc = go + H;
+    const double* w = p + blocks_[0].offset;  // per unit: forget, input, output, candidate rows
     for (int j = 0; j < H; ++j) {
-        const double* gj = gates + 4 * j;
-        const double f = logistic(gj[0] + 1.0);  // forget-gate bias fixed at 1
-        const double in = logistic(gj[1]);
-        const double o = logistic(gj[2]);
-        const double cand = tanhRef(gj[3]);
-        cell[j] = cell[j] * f + cand * in;
-        a[I + j] = tanhRef(cell[j]) * o;
+        double g[4];
+        dot4(w + static_cast<long>(4 * j) * Z, a, Z, g);  // a[0 .. Z): inputs, previous hiddens
+        gf[j] = g[0];
+        gi[j] = g[1];
+        go[j] = g[2];
+        gc[j] = g[3];
+    }
+    // c = c' f + tanh(cand) i;  h = tanh(c) o; two units at a time
+    double* h = a + I;
+    int j = 0;
+    for (; j + 2 <= H; j += 2) {
+        const v2d c = load2(cell + j) * logistic(load2(gf + j) + 1.0)
+                      + tanhRef(load2(gc + j)) * logistic(load2(gi + j));
+        store2(cell + j, c);
+        store2(h + j, tanhRef(c) * logistic(load2(go + j)));
+    }
+    if (j < H) {
+        const double c = cell[j] * logistic(gf[j] + 1.0) + tanhRef(gc[j]) * logistic(gi[j]);
+        cell[j] = c;
+        h[j] = tanhRef(c) * logistic(go[j]);
     }
     double* net = net_.data();
     setBias(bias_ ? p + H : nullptr, O, net);
-    matvecAdd(p + blocks_[1].offset, a + I, O, H, net);
+    matvecAdd(p + blocks_[1].offset, h, O, H, net);
     activate(actOut_, net, a + I + H, O);
 }
 

@@ -142,6 +142,15 @@ cdef class PyEvonet:
                                "(copyGenotype, copyInput, copyOutput)")
         self.cnet.updateNet()
 
+    def updateNetRepeated(self, long n):
+        """n updates in one call (same inputs), for benchmarks of the C++ step alone."""
+        if not self._ready:
+            raise RuntimeError("updateNetRepeated: register genotype, input and output "
+                               "buffers first (copyGenotype, copyInput, copyOutput)")
+        cdef long i
+        for i in range(n):
+            self.cnet.updateNet()
+
     # ---- observation normalisation -------------------------------------------------
     def normphase(self, int phase):
         """1: accumulate raw observation statistics during updateNet; 0: stop."""
