@@ -90,3 +90,22 @@ def test_networks_do_not_share_state():
     np.testing.assert_array_equal(trace(a, other=b), alone)
     _, _, count = a.net.getNormalizationStats()
     assert count == 0.01                          # b's statistics stayed in b
+
+
+def test_neuronact_buffer_is_optional():
+    from evonet_support import make_net
+    n, _ = make_net(ninputs=2, nhiddens=3, noutputs=1, netType=1)
+    g = np.full(n.computeParameters(), 0.2)
+    x = np.array([1.0, -1.0], dtype=np.float32)
+    y = np.zeros(1, dtype=np.float32)
+    n.copyGenotype(g)
+    n.copyInput(x)
+    n.copyOutput(y)
+    n.updateNet()                                  # internal activations
+    first = y.copy()
+    act = np.zeros(n.nneurons())
+    n.copyNeuronact(act)                           # from now on the caller's vector
+    n.resetNet()
+    n.updateNet()
+    np.testing.assert_array_equal(y, first)
+    assert act[0] == 1.0 and act[-1] == y[0] == pytest.approx(act[-1], abs=1e-7)

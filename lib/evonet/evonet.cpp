@@ -1,7 +1,8 @@
 // Evonet: step-by-step neural-network policies over caller-owned buffers.
 //
-// Neurons of one network are ordered inputs, hiddens, outputs (K = I + H + O). The
-// genotype of one network is laid out as
+// Neurons of one network are ordered inputs, hiddens, output neurons (K = I + H + O,
+// O = noutputs * nbins). Heterogeneous networks have one parameter slice each, in network
+// order; homogeneous ones share one. The slice of one network is laid out as
 //   [hidden biases, output biases]            (only when bias = 1)
 //   weight blocks in the order listed below, each receiver-major
 //   [O log-stds]                              (only when randAct = 2)
