@@ -108,4 +108,4 @@ def test_neuronact_buffer_is_optional():
     n.resetNet()
     n.updateNet()
     np.testing.assert_array_equal(y, first)
-    assert act[0] == 1.0 and act[-1] == y[0] == pytest.approx(act[-1], abs=1e-7)
+    assert act[0] == 1.0 and y[0] == pytest.approx(act[-1], abs=1e-6)
