@@ -45,7 +45,7 @@ class CMAES(EvoAlgo):
 
     def generation(self):
         t = self.generation_count
-        self.policy.update_normalization()
+        self.begin_generation()
         candidates = np.array(self.es.ask())
         fitness = self.evaluate_population(candidates, t)
         best = int(np.argmax(fitness))

@@ -37,6 +37,7 @@ ADAPT_OPTIONS = [
     Option("fromgeneration", int, 0, "kept for old .ini files; a killed run resumes from its checkpoint instead"),
     Option("nrobots", int, 1, "robots (networks) per episode; must match the Er task"),
     Option("heterogeneous", int, 0, "1: each robot has its own parameters"),
+    Option("workers", int, 0, "processes evaluating candidates (0: one per core); results do not depend on it"),
 ]
 
 POLICY_OPTIONS = [
@@ -72,6 +73,8 @@ class Section:
     values: dict
 
     def __getattr__(self, name):
+        if name.startswith("__") or name == "values":   # not an option (e.g. while unpickling)
+            raise AttributeError(name)
         try:
             return self.values[name.lower()]
         except KeyError:
@@ -144,6 +147,7 @@ def _validate(config):
         (a.noisestddev > 0, "[ADAPT] noiseStdDev must be positive"),
         (a.nrobots >= 1, "[ADAPT] nrobots must be >= 1"),
         (a.saveeach > 0, "[ADAPT] saveeach must be positive"),
+        (a.workers >= 0, "[ADAPT] workers must be >= 0 (0: one per core)"),
         (p.ntrials >= 1, "[POLICY] ntrials must be >= 1"),
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),

@@ -13,6 +13,7 @@ Flags:
   -T [FILE]  as -t, showing the network's activations instead of the world
   -d DIR     folder for the output files (and for -t's FILE), default the current one
   -o VIDEO   with -t/-T: also write the test episodes to VIDEO (.gif or .mp4)
+  -w N       worker processes, overrides [ADAPT] workers (0: one per core)
 """
 import importlib
 import os
@@ -32,7 +33,7 @@ ALGORITHMS = {           # name -> (module, class)
 }
 
 VALUE_FLAGS = {"-f": "inifile", "-s": "seed", "-n": "replications", "-a": "algo", "-d": "outdir",
-               "-o": "video"}
+               "-o": "video", "-w": "workers"}
 TEST_FLAGS = {"-t": 1, "-T": 2}
 
 
@@ -43,6 +44,7 @@ class Arguments:
     algo = None
     outdir = "."
     video = None
+    workers = None
     test = 0            # 0 evolve, 1 test showing the world, 2 test showing the network
     testfile = None
 
@@ -65,11 +67,12 @@ def parse_arguments(argv):
             i += 1
         else:
             raise UsageError(f"unrecognised argument {flag!r} (see es.py -h)")
-    for name in ("seed", "replications"):
+    for name in ("seed", "replications", "workers"):
+        value = getattr(args, name)
         try:
-            setattr(args, name, int(getattr(args, name)))
+            setattr(args, name, None if value is None else int(value))
         except ValueError:
-            raise UsageError(f"-{name[0]} expects an integer, got {getattr(args, name)!r}") from None
+            raise UsageError(f"-{name[0]} expects an integer, got {value!r}") from None
     if args.inifile is None:
         raise UsageError("no experiment given: use -f FILE.ini (see es.py -h)")
     if not args.test and args.seed <= 0:
@@ -103,13 +106,19 @@ def main(argv):
         import replay
         replay.run(config, args)
         return 0
+    import evaluation
     import problems
     policy = problems.make_policy(config)
     print(policy.describe())
-    for replication in range(args.replications):
-        seed = args.seed + replication
-        policy.reset(seed)
-        algo(policy, config, seed, args.outdir).run()
+    workers = config.adapt.workers if args.workers is None else args.workers
+    evaluator = evaluation.make_evaluator(config, policy, workers)
+    try:
+        for replication in range(args.replications):
+            seed = args.seed + replication
+            policy.reset(seed)
+            algo(policy, config, seed, args.outdir, evaluator).run()
+    finally:
+        evaluator.close()
     return 0
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import files
 import seeding
 from errors import UsageError
+from evaluation import Context, Job, SerialEvaluator
 
 NO_FITNESS = -999999999.0
 
@@ -20,8 +21,9 @@ NO_FITNESS = -999999999.0
 class EvoAlgo:
     name = "evoalgo"
 
-    def __init__(self, policy, config, seed, outdir="."):
+    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
         self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
+        self.evaluator = evaluator or SerialEvaluator(policy)
         self.budget = int(round(config.adapt.maxmsteps * 1e6))
         self.reset()
 
@@ -35,12 +37,24 @@ class EvoAlgo:
         self.elapsed_before = 0.0   # run time spent before the last resume
 
     # --- evaluation --------------------------------------------------------------------
-    def evaluate(self, params, ntrials, episode_seed):
-        """Fitness of `params` over `ntrials` episodes; counts the steps used."""
-        self.policy.set_params(params)
-        fitness, steps = self.policy.rollout(ntrials, episode_seed)
-        self.steps += steps
+    def begin_generation(self, centroid=None, sigma=0.0):
+        """Normalisation from all statistics so far; tell the evaluator what jobs share."""
+        self.policy.update_normalization()
+        normvector = self.policy.normvector.copy() if self.policy.normalize else None
+        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector))
+
+    def evaluate_jobs(self, jobs):
+        """Fitness of each job, in order; counts steps and gathers normalisation statistics."""
+        fitness = np.empty(len(jobs))
+        for i, result in enumerate(self.evaluator.run(jobs)):
+            fitness[i] = result.fitness
+            self.steps += result.steps
+            self.policy.absorb_stats(result.norm_stats)
         return fitness
+
+    def evaluate(self, params, ntrials, episode_seed):
+        """Fitness of `params` over `ntrials` episodes."""
+        return self.evaluate_jobs([Job(ntrials, episode_seed, params=params)])[0]
 
     def episode_seed(self, t, index):
         """Episodes of candidate (or antithetic pair) `index` in generation t."""
@@ -50,9 +64,9 @@ class EvoAlgo:
 
     def evaluate_population(self, population, t):
         """Fitness of each row of `population`, each on its own episodes."""
-        fitness = np.empty(len(population))
+        fitness = self.evaluate_jobs([Job(self.policy.ntrials, self.episode_seed(t, i), params=params)
+                                      for i, params in enumerate(population)])
         for i, params in enumerate(population):
-            fitness[i] = self.evaluate(params, self.policy.ntrials, self.episode_seed(t, i))
             self.consider_best(fitness[i], params)
         return fitness
 

@@ -40,6 +40,8 @@ class Policy:
         self.net.copyNeuronact(self.nact)
         if self.normalize:
             self.net.copyNormalization(self.normvector)
+        self.collected_stats = None
+        self.reset_normalization()
 
     def describe(self):
         return (f"{self.net.description()}\nEvaluation: Episodes {self.ntrials} "
@@ -50,8 +52,7 @@ class Policy:
         """Fresh initial weights drawn with `seed`, normalisation statistics cleared."""
         self.net.seed(seed)
         self.net.initWeights()
-        if self.normalize:
-            self.net.resetNormalizationVectors()
+        self.reset_normalization()
 
     def set_params(self, x):
         np.copyto(self.params, x)   # same buffer: the network keeps reading it
@@ -76,23 +77,46 @@ class Policy:
             self.net.setNormalizationVectors()
 
     # --- normalisation -------------------------------------------------------------
-    def update_normalization(self):
+    # The run's statistics live here (sum, sum of squares, count per input, with the
+    # original's small priors). A rollout collects into the network's zeroed statistics and
+    # leaves them in `collected_stats`; the algorithm folds them in with `absorb_stats` in
+    # candidate order, so the totals do not depend on which process ran which episode.
+    def reset_normalization(self):
+        self.norm_sum = np.zeros(self.ninputs)
+        self.norm_sumsq = np.full(self.ninputs, 0.01)
+        self.norm_count = 0.01
         if self.normalize:
+            self.net.resetNormalizationVectors()
+
+    def absorb_stats(self, stats):
+        if stats is not None:
+            self.norm_sum += stats[0]
+            self.norm_sumsq += stats[1]
+            self.norm_count += stats[2]
+
+    def update_normalization(self):
+        """Means and stds from all statistics so far, into the network and the normvector."""
+        if self.normalize:
+            self.net.setNormalizationStats(self.norm_sum, self.norm_sumsq, self.norm_count)
             self.net.updateNormalizationVectors()
+
+    def set_normalization_vector(self, vector):
+        if self.normalize and vector is not None:
+            self.normvector[:] = vector
+            self.net.setNormalizationVectors()
 
     def normalization_state(self):
         if not self.normalize:
             return {}
-        total, sumsq, count = self.net.getNormalizationStats()
-        return {"norm_sum": total, "norm_sumsq": sumsq, "norm_count": np.float64(count),
-                "norm_vector": self.normvector.copy()}
+        return {"norm_sum": self.norm_sum, "norm_sumsq": self.norm_sumsq,
+                "norm_count": np.float64(self.norm_count), "norm_vector": self.normvector.copy()}
 
     def set_normalization_state(self, state):
         if self.normalize:
-            self.net.setNormalizationStats(state["norm_sum"], state["norm_sumsq"],
-                                           float(state["norm_count"]))
-            self.normvector[:] = state["norm_vector"]
-            self.net.setNormalizationVectors()
+            self.norm_sum = np.array(state["norm_sum"])
+            self.norm_sumsq = np.array(state["norm_sumsq"])
+            self.norm_count = float(state["norm_count"])
+            self.set_normalization_vector(state["norm_vector"])
 
     # --- evaluation ----------------------------------------------------------------
     def rollout(self, ntrials, seed, collect=True, watcher=None, report=None):
@@ -106,13 +130,18 @@ class Policy:
         self.seed_episodes(seed)
         picks = seeding.generator(seed, seeding.NORMALIZE).random(ntrials)
         total_return, total_steps = 0.0, 0
+        self.collected_stats = None
+        zeros = np.zeros(self.ninputs)
         for trial in range(ntrials):
             gather = self.normalize and collect and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
             if gather:
+                if self.collected_stats is None:
+                    self.net.setNormalizationStats(zeros, zeros, 0.0)
                 self.net.normphase(1)
             episode_return, steps = self.episode(trial, watcher)
             if gather:
                 self.net.normphase(0)
+                self.collected_stats = self.net.getNormalizationStats()
             total_return += episode_return
             total_steps += steps
             if report:

@@ -16,6 +16,7 @@ import numpy as np
 
 import files
 import seeding
+from evaluation import Job, perturbed
 from evoalgo import EvoAlgo
 
 ADAM_BETA1, ADAM_BETA2, ADAM_EPSILON = 0.9, 0.999, 1e-8
@@ -50,8 +51,8 @@ class Adam:
 class Salimans(EvoAlgo):
     name = "Salimans"
 
-    def __init__(self, policy, config, seed, outdir="."):
-        super().__init__(policy, config, seed, outdir)
+    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
+        super().__init__(policy, config, seed, outdir, evaluator)
         size = config.adapt.samplesize
         self.pairs = size if size > 0 else 4 + int(math.floor(3 * math.log(policy.nparams)))
         self.sigma = config.adapt.noisestddev
@@ -70,35 +71,34 @@ class Salimans(EvoAlgo):
         """One row per pair; any row can be regenerated alone from (seed, t, row)."""
         noise = np.empty((self.pairs, self.policy.nparams))
         for b in range(self.pairs):
-            seeding.generator(self.seed, seeding.NOISE, t, b).standard_normal(out=noise[b])
+            seeding.normal_vector(self.seed, t, b, self.policy.nparams, out=noise[b])
         return noise
 
     def generation(self):
         t, B, sigma, policy = self.generation_count, self.pairs, self.sigma, self.policy
-        ntrials = policy.ntrials
-        policy.update_normalization()
+        self.begin_generation(self.theta, sigma)
         noise = self.perturbations(t)
-        fitness = np.empty(2 * B)
+        jobs = [Job(policy.ntrials, self.episode_seed(t, b), pair=(t, b, sign))
+                for b in range(B) for sign in (1.0, -1.0)]
+        if self.config.adapt.evalcenter:   # its episodes: those of a pair index after the last
+            jobs.append(Job(policy.ntrials, self.episode_seed(t, B), params=self.theta))
+        results = self.evaluate_jobs(jobs)
+        fitness = results[:2 * B]
         candidate = np.empty_like(self.theta)
-        for b in range(B):
-            for k, sign in enumerate((1.0, -1.0)):
-                np.multiply(noise[b], sign * sigma, out=candidate)
-                candidate += self.theta
-                fitness[2 * b + k] = self.evaluate(candidate, ntrials, self.episode_seed(t, b))
-                self.consider_best(fitness[2 * b + k], candidate)
+        for i, job in enumerate(jobs[:2 * B]):
+            perturbed(self.theta, sigma, noise[i // 2], job.pair[2], out=candidate)
+            self.consider_best(fitness[i], candidate)
         best_index = int(np.argmax(fitness))
         bestsam = fitness[best_index]
-
         centroidfit = float("nan")
-        if self.config.adapt.evalcenter:   # its episodes: those of a pair index after the last
-            centroidfit = self.evaluate(self.theta, ntrials, self.episode_seed(t, B))
+        if self.config.adapt.evalcenter:
+            centroidfit = results[2 * B]
             self.consider_best(centroidfit, self.theta)
         if policy.nttrials > 0:
             if centroidfit > bestsam:
                 candidate = self.theta
             else:
-                b, k = divmod(best_index, 2)
-                candidate = self.theta + (1.0 if k == 0 else -1.0) * sigma * noise[b]
+                perturbed(self.theta, sigma, noise[best_index // 2], jobs[best_index].pair[2], out=candidate)
             self.post_evaluate(candidate)
 
         utilities = centered_ranks(fitness)

@@ -24,3 +24,11 @@ def derive(seed, *key):
     """A 31-bit integer seed for the stream (seed, key...), for environments and networks."""
     state = np.random.SeedSequence([seed, *key]).generate_state(1, dtype=np.uint32)[0]
     return int(state) & 0x7FFFFFFF
+
+
+def normal_vector(seed, t, index, size, out=None):
+    """The OpenAI-ES perturbation of pair `index` in generation t (any process can redraw it)."""
+    if out is None:
+        out = np.empty(size)
+    generator(seed, NOISE, t, index).standard_normal(out=out)
+    return out

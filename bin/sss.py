@@ -19,8 +19,8 @@ class SSS(EvoAlgo):
     def population_size(self):
         return self.config.adapt.samplesize
 
-    def __init__(self, policy, config, seed, outdir="."):
-        super().__init__(policy, config, seed, outdir)
+    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
+        super().__init__(policy, config, seed, outdir, evaluator)
         self.size = self.population_size()
         if self.size < 2 or self.size % 2:
             raise UsageError(f"{config.path}: SSS needs an even population of at least 2 "
@@ -36,7 +36,7 @@ class SSS(EvoAlgo):
 
     def generation(self):
         t, half = self.generation_count, self.size // 2
-        self.policy.update_normalization()
+        self.begin_generation()
         fitness = self.evaluate_population(self.population, t)
         ranking = np.argsort(-fitness, kind="stable")        # best first, ties: lower index
         best = ranking[0]

@@ -36,8 +36,16 @@ class QuadraticPolicy:
     def reset(self, seed):
         self.params[:] = 0.0
 
+    collected_stats = None
+
     def update_normalization(self):
         pass
+
+    def set_normalization_vector(self, vector):
+        pass
+
+    def absorb_stats(self, stats):
+        assert stats is None
 
     def normalization_state(self):
         return {}

@@ -1,0 +1,67 @@
+"""Worker processes give the same files as one process, and a dead worker stops the run cleanly."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from conftest import BIN, run_es, write_ini
+
+# normalisation on: statistics gathered in workers must fold in the same order
+CARTPOLE = """[ADAPT]
+environment = CartPole-v1
+maxmsteps = {budget}
+sampleSize = 10
+[POLICY]
+ntrials = 3
+nttrials = 3
+maxsteps = 500
+nhiddens = 5
+bias = 1
+out_type = 3
+winit = 1
+normalize = 1
+action_noise = 1
+"""
+
+
+def test_two_workers_write_the_same_bytes_as_one(tmp_path):
+    outputs = {}
+    for workers in (1, 2):
+        folder = tmp_path / f"w{workers}"
+        folder.mkdir()
+        write_ini(str(folder), CARTPOLE.format(budget=0.06))
+        result = run_es(["-f", "test.ini", "-s", "2", "-w", workers], str(folder))
+        assert result.returncode == 0, result.stderr
+        outputs[workers] = {name: (folder / name).read_bytes()
+                            for name in ("statS2.npy", "bestS2.npy", "bestgS2.npy", "centroidS2.npy")}
+    assert outputs[1] == outputs[2]
+    normalisation = np.load(tmp_path / "w1" / "centroidS2.npy")[-8:]
+    assert np.any(normalisation != np.repeat([0.0, 1.0], 4)), "no statistics were gathered"
+
+
+def children(pid):
+    with open(f"/proc/{pid}/task/{pid}/children") as f:
+        return [int(p) for p in f.read().split()]
+
+
+def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
+    write_ini(str(tmp_path), CARTPOLE.format(budget=5))
+    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1",
+                                "-w", "2"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    checkpoint = tmp_path / "checkpointS1.npz"
+    deadline = time.time() + 120
+    while not checkpoint.exists() and time.time() < deadline:
+        time.sleep(0.05)
+    workers = [p for p in children(process.pid) if "spawn_main" in open(f"/proc/{p}/cmdline").read()]
+    assert len(workers) >= 2, workers
+    os.kill(workers[0], signal.SIGKILL)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 2, out + err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "worker" in err and "died" in err and "resume" in err
+    state = np.load(checkpoint)
+    assert int(state["generation"]) >= 1 and state["theta"].size > 0
