@@ -38,6 +38,8 @@ ADAPT_OPTIONS = [
     Option("nrobots", int, 1, "robots (networks) per episode; must match the Er task"),
     Option("heterogeneous", int, 0, "1: each robot has its own parameters"),
     Option("workers", int, 0, "processes evaluating candidates (0: one per core); results do not depend on it"),
+    Option("backend", str, "processes", "where workers run: processes (this machine) or ray (a Ray cluster)"),
+    Option("ray_address", str, "", "backend = ray: address of a running cluster (empty: start Ray locally)"),
 ]
 
 POLICY_OPTIONS = [
@@ -148,6 +150,7 @@ def _validate(config):
         (a.nrobots >= 1, "[ADAPT] nrobots must be >= 1"),
         (a.saveeach > 0, "[ADAPT] saveeach must be positive"),
         (a.workers >= 0, "[ADAPT] workers must be >= 0 (0: one per core)"),
+        (a.backend in ("processes", "ray"), "[ADAPT] backend must be processes or ray"),
         (p.ntrials >= 1, "[POLICY] ntrials must be >= 1"),
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),

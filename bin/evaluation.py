@@ -181,7 +181,10 @@ class ProcessEvaluator:
 
 
 def make_evaluator(config, policy, workers):
-    """workers: 1 -> this process; N > 1 -> N worker processes; 0 -> one per core."""
+    """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per core (processes backend)."""
+    if config.adapt.backend == "ray":
+        from ray_evaluation import RayEvaluator
+        return RayEvaluator(config, workers or os.cpu_count() or 1, config.adapt.ray_address)
     if workers == 0:
         workers = os.cpu_count() or 1
     if workers == 1:

@@ -1,0 +1,82 @@
+"""The same evaluation on a Ray cluster (optional: pip install -e ".[ray]").
+
+Each actor owns an environment and a network, like a worker process; jobs go to
+whichever actor is free and results come back in job order, so a run on a cluster
+writes the same files as a run on one core. With `ray_address` the run joins an
+existing cluster (`ray start --head` on one machine, `ray start --address=...` on the
+others); without it a local Ray instance starts with one CPU per worker.
+"""
+import os
+
+from errors import UsageError
+from evaluation import WorkerError, run_job
+
+
+def _import_ray():
+    try:
+        import ray
+    except ImportError:
+        raise UsageError("backend = ray needs Ray: pip install -e \".[ray]\"") from None
+    return ray
+
+
+class RayEvaluator:
+    def __init__(self, config, workers, address=""):
+        ray = self.ray = _import_ray()
+        bin_folder = os.path.dirname(os.path.abspath(__file__))
+        if not ray.is_initialized():
+            options = {"address": address} if address else {"num_cpus": workers}
+            # actors import our modules (policy, problems, ...) from bin/
+            ray.init(include_dashboard=False, log_to_driver=False,
+                     runtime_env={"env_vars": {"PYTHONPATH": bin_folder}}, **options)
+
+        @ray.remote(num_cpus=1)
+        class Worker:
+            def __init__(self, config):
+                import sys
+                sys.path.insert(0, bin_folder)
+                import numpy as np
+                import problems
+                self.policy = problems.make_policy(config)
+                self.scratch = np.empty(self.policy.nparams)
+                self.context = None
+
+            def set_context(self, context):
+                self.context = context
+                self.policy.set_normalization_vector(context.normvector)
+
+            def run(self, job):
+                return run_job(self.policy, job, self.context, self.scratch)
+
+        self.actors = [Worker.remote(config) for _ in range(workers)]
+
+    def set_context(self, context):
+        self._get([actor.set_context.remote(context) for actor in self.actors])
+
+    def _get(self, refs):
+        try:
+            return self.ray.get(refs)
+        except self.ray.exceptions.RayError as err:
+            first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+            raise WorkerError(f"a Ray worker failed ({first}); the run stopped, its last checkpoint "
+                              f"is kept: run the same command to resume") from None
+
+    def run(self, jobs):
+        results = [None] * len(jobs)
+        pending = list(range(len(jobs)))[::-1]
+        running = {}
+        free = list(self.actors)
+        while pending or running:
+            while free and pending:
+                actor, index = free.pop(), pending.pop()
+                running[actor.run.remote(jobs[index])] = (actor, index)
+            done, _ = self.ray.wait(list(running), num_returns=1)
+            actor, index = running.pop(done[0])
+            results[index] = self._get(done[0])
+            free.append(actor)
+        return results
+
+    def close(self):
+        for actor in self.actors:
+            self.ray.kill(actor)
+        self.actors = []
