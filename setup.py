@@ -26,6 +26,7 @@ def cpp_module(name, pyx, sources):
 EXTENSIONS = [
     cpp_module("net", "lib/evonet/net.pyx", EVONET),
     # extensions: the Er task modules are added below this line
+    cpp_module("ErDpole", "lib/erdpole/ErDpole.pyx", EVONET + ["lib/erdpole/dpole.cpp"]),
 ]
 
 setup(

@@ -1,0 +1,25 @@
+# Checks for the NumPy buffers a task module hands to C++ (observation, action,
+# done, display list). Inline only, so `from taskbuffers cimport checked_buffer`
+# needs no extra compiled module.
+
+
+cdef inline object checked_buffer(object arr, object dtype, Py_ssize_t size, bint at_least,
+                                  str what):
+    """Returns `arr` if it is a writeable, C-contiguous NumPy array of `dtype` with exactly
+    `size` elements (or at least `size` when `at_least`); raises TypeError/ValueError
+    naming the buffer otherwise."""
+    import numpy as np
+    if not isinstance(arr, np.ndarray):
+        raise TypeError(f"{what}: expected a numpy.ndarray of {np.dtype(dtype).name}, "
+                        f"got {type(arr).__name__}")
+    if arr.dtype != np.dtype(dtype):
+        raise TypeError(f"{what}: expected dtype {np.dtype(dtype).name}, got {arr.dtype.name}")
+    if not arr.flags.c_contiguous:
+        raise ValueError(f"{what}: the array must be C-contiguous (use numpy.ascontiguousarray)")
+    if not arr.flags.writeable:
+        raise ValueError(f"{what}: the array must be writeable")
+    if at_least and arr.size < size:
+        raise ValueError(f"{what}: expected at least {size} elements, got {arr.size}")
+    if not at_least and arr.size != size:
+        raise ValueError(f"{what}: expected {size} elements, got {arr.size}")
+    return arr

@@ -1,0 +1,169 @@
+# distutils: language = c++
+"""ErDpole: balance two poles of different lengths on a cart (non-Markovian).
+
+Observation (3 float32): cart position / 4.8, pole angles / 0.52 (no velocities).
+Action (1 float32): force = 10 N * action, clipped to [-1, 1].
+Start: each of x, x', th1, th1', th2, th2' uniform in (-r, r), r = 1.944, 1.215,
+0.10472, 0.135088, 0.10472, 0.135088.
+Reward 1 per control step (0.02 s) while |x| <= 2.4 m and both |th| <= 0.628329 rad;
+the step that leaves these bounds returns 0 and sets done.
+
+Each PyErProblem owns its state, random generator and buffers; instances are independent.
+"""
+from libc.stdint cimport int32_t, uint64_t
+from libcpp cimport bool as cbool
+import numpy as np
+
+from taskbuffers cimport checked_buffer
+
+
+cdef extern from "dpole.h" namespace "evo":
+    cdef cppclass Dpole:
+        Dpole(uint64_t seed)
+        void seed(uint64_t s)
+        void setObservationBuffer(float* obs)
+        void setActionBuffer(const float* act)
+        void setDoneBuffer(int32_t* done)
+        cbool buffersReady()
+        void reset()
+        double step()
+        cbool done()
+        void render(double* out)
+
+cdef extern from "dpole.h" namespace "evo::Dpole":
+    int render_records
+    int record_size
+
+cdef extern from *:
+    """
+    static void dpole_set_state(evo::Dpole* p, const double* v) {
+        evo::Dpole::State s;
+        for (int j = 0; j < 6; ++j) s[j] = v[j];
+        p->setState(s);
+    }
+    static void dpole_get_state(const evo::Dpole* p, double* out) {
+        for (int j = 0; j < 6; ++j) out[j] = p->state()[j];
+    }
+    """
+    void dpole_set_state(Dpole* p, const double* v)
+    void dpole_get_state(const Dpole* p, double* out)
+
+
+NINPUTS = 3
+NOUTPUTS = 1
+NROBOTS = 1
+RENDER_DOUBLES = render_records * record_size
+
+
+cdef class PyErProblem:
+    cdef Dpole* task
+    # references to the arrays handed to C++, so they outlive their registration
+    cdef object obs_arr, act_arr, done_arr, dobj_arr
+    cdef float[::1] obs_view
+    cdef float[::1] act_view
+    cdef int32_t[::1] done_view
+    cdef double[::1] dobj_view
+
+    def __cinit__(self):
+        self.task = new Dpole(0)
+
+    def __dealloc__(self):
+        del self.task
+
+    # sizes (per robot; this task has a single robot)
+    @property
+    def ninputs(self):
+        return NINPUTS
+
+    @property
+    def noutputs(self):
+        return NOUTPUTS
+
+    @property
+    def nrobots(self):
+        return NROBOTS
+
+    @property
+    def low(self):
+        return -1.0
+
+    @property
+    def high(self):
+        return 1.0
+
+    def seed(self, s):
+        """Seeds this task's own generator (it starts seeded with 0)."""
+        s = int(s)
+        if s < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {s}")
+        self.task.seed(<uint64_t>(s & 0xFFFFFFFFFFFFFFFF))
+
+    def copyObs(self, obs):
+        """Registers the float32 observation buffer (ninputs * nrobots = 3 elements)."""
+        arr = checked_buffer(obs, np.float32, NINPUTS * NROBOTS, False, "copyObs")
+        self.obs_view = arr.reshape(-1)
+        self.obs_arr = arr
+        self.task.setObservationBuffer(&self.obs_view[0])
+
+    def copyAct(self, act):
+        """Registers the float32 action buffer (noutputs * nrobots = 1 element)."""
+        arr = checked_buffer(act, np.float32, NOUTPUTS * NROBOTS, False, "copyAct")
+        self.act_view = arr.reshape(-1)
+        self.act_arr = arr
+        self.task.setActionBuffer(&self.act_view[0])
+
+    def copyDone(self, done):
+        """Registers the int32 done flag (1 element)."""
+        arr = checked_buffer(done, np.int32, 1, False, "copyDone")
+        self.done_view = arr.reshape(-1)
+        self.done_arr = arr
+        self.task.setDoneBuffer(&self.done_view[0])
+
+    def copyDobj(self, dobj):
+        """Registers the float64 display buffer (at least 90 doubles: 9 records of 10)."""
+        arr = checked_buffer(dobj, np.float64, RENDER_DOUBLES, True, "copyDobj")
+        self.dobj_view = arr.reshape(-1)
+        self.dobj_arr = arr
+        # render() writes through the view; nothing to register in C++
+
+    cdef check_buffers(self):
+        if not self.task.buffersReady():
+            missing = [name for name, a in (("copyObs", self.obs_arr), ("copyAct", self.act_arr),
+                                            ("copyDone", self.done_arr)) if a is None]
+            raise RuntimeError("ErDpole: register the buffers first: " + ", ".join(missing))
+
+    def reset(self):
+        """New initial state; writes the first observation and clears done."""
+        self.check_buffers()
+        self.task.reset()
+
+    def step(self):
+        """Applies the action, advances 0.02 s, writes observation and done; returns the reward."""
+        self.check_buffers()
+        return self.task.step()
+
+    def isDone(self):
+        return bool(self.task.done())
+
+    def render(self):
+        """Writes the drawing records of the current state into the copyDobj buffer."""
+        if self.dobj_arr is None:
+            raise RuntimeError("ErDpole.render: register a display buffer with copyDobj first")
+        self.task.render(&self.dobj_view[0])
+
+    def close(self):
+        pass
+
+    def get_state(self):
+        """The state [x, x', th1, th1', th2, th2'] as a float64 array (a copy)."""
+        out = np.empty(6, dtype=np.float64)
+        cdef double[::1] v = out
+        dpole_get_state(self.task, &v[0])
+        return out
+
+    def set_state(self, state):
+        """Sets the state [x, x', th1, th1', th2, th2']; clears done and writes the observation."""
+        cdef double[::1] v = np.ascontiguousarray(state, dtype=np.float64).reshape(-1)
+        if v.shape[0] != 6:
+            raise ValueError(f"set_state: expected 6 values, got {v.shape[0]}")
+        dpole_set_state(self.task, &v[0])
