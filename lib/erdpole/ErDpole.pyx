@@ -14,6 +14,7 @@ from libc.stdint cimport int32_t, uint64_t
 from libcpp cimport bool as cbool
 import numpy as np
 
+from net cimport Evonet, PyEvonet
 from taskbuffers cimport checked_buffer
 
 
@@ -29,6 +30,12 @@ cdef extern from "dpole.h" namespace "evo":
         double step()
         cbool done()
         void render(double* out)
+
+cdef extern from "episode.h" namespace "evo":
+    cdef struct EpisodeResult:
+        double total_reward
+        int steps
+    EpisodeResult run_episode[T](Evonet& net, T& task, int maxsteps) except + nogil
 
 cdef extern from "dpole.h" namespace "evo::Dpole":
     int render_records
@@ -167,3 +174,29 @@ cdef class PyErProblem:
         if v.shape[0] != 6:
             raise ValueError(f"set_state: expected 6 values, got {v.shape[0]}")
         dpole_set_state(self.task, &v[0])
+
+    def run_episode(self, netobj, int maxsteps):
+        """A whole episode in compiled code: reset(), the network's resetNet(), then up to
+        `maxsteps` times updateNet() and step(), stopping when done. The network must be
+        registered on this task's observation (input) and action (output) buffers.
+        Returns (total_reward, steps), the same numbers as the per-step Python loop."""
+        if not isinstance(netobj, PyEvonet):
+            raise TypeError(f"run_episode: expected a net.PyEvonet, got {type(netobj).__name__}")
+        if maxsteps < 0:
+            raise ValueError(f"run_episode: maxsteps must be >= 0, got {maxsteps}")
+        self.check_buffers()
+        cdef PyEvonet net = <PyEvonet>netobj
+        if (net.cnet.nnetworks(), net.cnet.ninputs(), net.cnet.noutputs()) != (NROBOTS, NINPUTS, NOUTPUTS):
+            raise ValueError(f"run_episode: ErDpole needs {NROBOTS} network with {NINPUTS} inputs and "
+                             f"{NOUTPUTS} output, got {net.cnet.nnetworks()} x "
+                             f"{net.cnet.ninputs()} -> {net.cnet.noutputs()}")
+        if not net._ready:
+            raise RuntimeError("run_episode: register the network's genotype, input and output first")
+        if (net._input.ctypes.data != self.obs_arr.ctypes.data
+                or net._output.ctypes.data != self.act_arr.ctypes.data):
+            raise ValueError("run_episode: the network must read this task's observation buffer "
+                             "(copyInput) and write its action buffer (copyOutput)")
+        cdef EpisodeResult result
+        with nogil:
+            result = run_episode[Dpole](net.cnet[0], self.task[0], maxsteps)
+        return result.total_reward, result.steps
