@@ -326,3 +326,16 @@ def test_render_records_by_hand():
     assert rec[7, 4] == pytest.approx(hinge_y + 25.0 * math.cos(th2))
     # colours are RGB in [0, 1]
     assert np.all((rec[:8, 5:8] >= 0) & (rec[:8, 5:8] <= 1))
+
+
+def test_sin_cos_within_two_ulp_of_libm():
+    """The task's polynomial sin/cos (|x| <= 1) and its libm fallback (beyond)."""
+    xs = np.concatenate([np.linspace(-1.0, 1.0, 20001), np.linspace(-40, 40, 1001),
+                         [0.0, -0.0, 1e-300, 0.628329, 1.0, np.nextafter(1.0, 2.0)]])
+    for x in xs:
+        s, c = ErDpole._sin_cos(float(x))
+        for got, want in ((s, math.sin(x)), (c, math.cos(x))):
+            ulp = math.ulp(want) if want != 0 else 5e-324
+            assert abs(got - want) <= 2 * ulp, (x, got, want)
+    s, c = ErDpole._sin_cos(float("nan"))
+    assert math.isnan(s) and math.isnan(c)

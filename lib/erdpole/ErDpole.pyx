@@ -31,6 +31,9 @@ cdef extern from "dpole.h" namespace "evo":
         cbool done()
         void render(double* out)
 
+cdef extern from "sincos.h" namespace "evo":
+    void sinCos(double x, double& s, double& c)
+
 cdef extern from "episode.h" namespace "evo":
     cdef struct EpisodeResult:
         double total_reward
@@ -54,6 +57,13 @@ cdef extern from *:
     """
     void dpole_set_state(Dpole* p, const double* v)
     void dpole_get_state(const Dpole* p, double* out)
+
+
+def _sin_cos(double x):
+    """(sin x, cos x) as the task's derivatives compute them (exposed for the tests)."""
+    cdef double s, c
+    sinCos(x, s, c)
+    return s, c
 
 
 NINPUTS = 3

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sincos.h"
+
 namespace evo {
 
 namespace {
@@ -22,26 +24,39 @@ void put(double* rec, double type, double a, double b, double c, double d,
 }
 }  // namespace
 
-// One sin and one cos per pole; everything else is arithmetic.
+// Per-pole constants of the equations, so a derivative evaluation has no division but one.
+struct PoleTerms {
+    double ml;            // m l
+    double friction;      // mu_p / (m l)
+    double m075;          // 0.75 m
+    double minus075_l;    // -0.75 / l
+};
+constexpr PoleTerms kPole[2] = {
+    {M::pole_mass[0] * M::pole_half_length[0], M::hinge_friction / (M::pole_mass[0] * M::pole_half_length[0]),
+     0.75 * M::pole_mass[0], -0.75 / M::pole_half_length[0]},
+    {M::pole_mass[1] * M::pole_half_length[1], M::hinge_friction / (M::pole_mass[1] * M::pole_half_length[1]),
+     0.75 * M::pole_mass[1], -0.75 / M::pole_half_length[1]},
+};
+
+// One sin and one cos per pole; one division; no branches but the range test in sinCos.
 void Dpole::derivatives(const State& s, double force, State& ds) {
     double num = force;
-    double den = M::cart_mass;
+    double den = M::cart_mass + M::pole_mass[0] + M::pole_mass[1];
     double sin_th[2], cos_th[2], fric[2];
     for (int i = 0; i < 2; ++i) {
-        const double th = s[2 + 2 * i], thd = s[3 + 2 * i];
-        const double m = M::pole_mass[i], l = M::pole_half_length[i];
-        sin_th[i] = std::sin(th);
-        cos_th[i] = std::cos(th);
-        fric[i] = M::hinge_friction * thd / (m * l);
-        num += m * l * thd * thd * sin_th[i] + 0.75 * m * cos_th[i] * (fric[i] + M::gravity * sin_th[i]);
-        den += m * (1.0 - 0.75 * cos_th[i] * cos_th[i]);
+        const double thd = s[3 + 2 * i];
+        const PoleTerms& p = kPole[i];
+        sinCos(s[2 + 2 * i], sin_th[i], cos_th[i]);
+        fric[i] = p.friction * thd;
+        num += p.ml * thd * thd * sin_th[i] + p.m075 * cos_th[i] * (fric[i] + M::gravity * sin_th[i]);
+        den -= p.m075 * cos_th[i] * cos_th[i];      // m (1 - 0.75 cos^2)
     }
     const double xdd = num / den;
     ds[0] = s[1];
     ds[1] = xdd;
     for (int i = 0; i < 2; ++i) {
         ds[2 + 2 * i] = s[3 + 2 * i];
-        ds[3 + 2 * i] = -0.75 * (xdd * cos_th[i] + M::gravity * sin_th[i] + fric[i]) / M::pole_half_length[i];
+        ds[3 + 2 * i] = kPole[i].minus075_l * (xdd * cos_th[i] + M::gravity * sin_th[i] + fric[i]);
     }
 }
 
