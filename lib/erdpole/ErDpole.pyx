@@ -13,6 +13,7 @@ Each PyErProblem owns its state, random generator and buffers; instances are ind
 from libc.stdint cimport int32_t, uint64_t
 from libcpp cimport bool as cbool
 import numpy as np
+cimport numpy as cnp
 
 from net cimport Evonet, PyEvonet
 from taskbuffers cimport checked_buffer
@@ -65,6 +66,8 @@ def _sin_cos(double x):
     sinCos(x, s, c)
     return s, c
 
+
+cnp.import_array()
 
 NINPUTS = 3
 NOUTPUTS = 1
@@ -202,8 +205,8 @@ cdef class PyErProblem:
                              f"{net.cnet.ninputs()} -> {net.cnet.noutputs()}")
         if not net._ready:
             raise RuntimeError("run_episode: register the network's genotype, input and output first")
-        if (net._input.ctypes.data != self.obs_arr.ctypes.data
-                or net._output.ctypes.data != self.act_arr.ctypes.data):
+        if (cnp.PyArray_DATA(<cnp.ndarray>net._input) != <void*>&self.obs_view[0]
+                or cnp.PyArray_DATA(<cnp.ndarray>net._output) != <void*>&self.act_view[0]):
             raise ValueError("run_episode: the network must read this task's observation buffer "
                              "(copyInput) and write its action buffer (copyOutput)")
         cdef EpisodeResult result

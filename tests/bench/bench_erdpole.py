@@ -51,12 +51,34 @@ def timed(run, seconds):
     return steps / (time.perf_counter() - start)
 
 
+def per_step_cost(task, policy, seconds, episodes=200):
+    """Marginal cost of one step (us) inside run_episode, with the per-episode overhead
+    (Python call, checks, reset) removed: the same seeded episodes are run capped at one
+    step and uncapped, and the time difference is divided by the step difference."""
+    def batch(maxsteps):
+        task.seed(7)
+        steps, start = 0, time.perf_counter()
+        for _ in range(episodes):
+            steps += task.run_episode(policy, maxsteps)[1]
+        return time.perf_counter() - start, steps
+    batch(1000)                                   # warm-up
+    full, one = [], []
+    deadline = time.perf_counter() + seconds
+    while time.perf_counter() < deadline:         # minimum over repeats: least disturbed
+        full.append(batch(1000))
+        one.append(batch(1))
+    (t_full, s_full), (t_one, s_one) = min(full), min(one)
+    return (t_full - t_one) / (s_full - s_one) * 1e6
+
+
 def pole_step_cpp(seconds):
-    """Task steps in C++ with a feed-forward net of 1 hidden unit (the network cost is small
-    next to the physics); episodes of up to 1000 steps."""
+    """Task steps in C++ with a feed-forward net of 1 hidden unit (whose cost is small next
+    to the physics): throughput over whole episodes, and the marginal cost of a step."""
     task, obs, act, done = make_task()
-    policy, _ = make_net(obs, act, 1, 0)
-    return timed(lambda: task.run_episode(policy, 1000)[1], seconds)
+    policy, params = make_net(obs, act, 1, 0)
+    params[:] = 0.0          # action 0: the poles fall on their own, after about 50 steps
+    return (timed(lambda: task.run_episode(policy, 1000)[1], seconds),
+            per_step_cost(task, policy, seconds))
 
 
 def pole_step_python(seconds):
@@ -113,7 +135,8 @@ def episode_throughput(genotype, seconds):
     def compiled():
         return task.run_episode(policy, 1000)[1]
 
-    return timed(python_loop, seconds), timed(compiled, seconds)
+    return (timed(python_loop, seconds), timed(compiled, seconds),
+            per_step_cost(task, policy, seconds))
 
 
 def main():
@@ -121,21 +144,23 @@ def main():
     parser.add_argument("--seconds", type=float, default=2.0, help="time per measurement")
     args = parser.parse_args()
 
-    cpp = pole_step_cpp(args.seconds)
+    cpp, cpp_step = pole_step_cpp(args.seconds)
     py = pole_step_python(args.seconds)
-    print(f"double-pole step, C++ via run_episode (FF 3-1-1 net): {cpp / 1e3:9.0f}k steps/s "
-          f"({1e6 / cpp:.3f} us/step incl. net)")
-    print(f"double-pole step, per-step Python loop:               {py / 1e3:9.0f}k steps/s")
+    print("double-pole task (reference: 0.7 us per step)")
+    print(f"  C++ via run_episode, FF 3-1-1 net: {cpp / 1e3:7.0f}k steps/s over episodes; "
+          f"marginal {cpp_step:.3f} us per step incl. the tiny net")
+    print(f"  per-step Python loop (step only):  {py / 1e3:7.0f}k steps/s")
 
     genotype, mean_len = balancing_genotype()
-    loop, fast = episode_throughput(genotype, args.seconds)
-    print(f"xdpole LSTM 3-10-1 episodes (mean length {mean_len:.0f} steps):")
-    print(f"  per-step Python loop (updateNet; step): {loop / 1e3:9.0f}k steps/s "
-          f"= {loop / REFERENCE_STEPS_PER_S:.2f}x the original's 350k")
-    print(f"  compiled run_episode:                   {fast / 1e3:9.0f}k steps/s "
-          f"= {fast / REFERENCE_STEPS_PER_S:.2f}x the original's 350k "
-          f"({1e6 / fast:.3f} us per step incl. LSTM)")
-
+    loop, fast, lstm_step = episode_throughput(genotype, args.seconds)
+    ref = REFERENCE_STEPS_PER_S
+    print(f"xdpole LSTM 3-10-1 (reference: 350k steps/s in training, 1.6 us per LSTM update); "
+          f"episodes of mean length {mean_len:.0f}")
+    print(f"  per-step Python loop (updateNet; step): {loop / 1e3:7.0f}k steps/s = {loop / ref:.2f}x")
+    print(f"  compiled run_episode:                   {fast / 1e3:7.0f}k steps/s = {fast / ref:.2f}x")
+    print(f"  marginal step in run_episode: {lstm_step:.3f} us = {1e6 / lstm_step / 1e3:.0f}k steps/s "
+          f"= {1e6 / lstm_step / ref:.2f}x (1000-step episodes approach this); "
+          f"LSTM update about {lstm_step - cpp_step:.3f} us")
 
 if __name__ == "__main__":
     main()
