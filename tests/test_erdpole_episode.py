@@ -101,3 +101,27 @@ def test_run_episode_rejects_mismatched_networks():
     unready = lstm_net()
     with pytest.raises(RuntimeError, match="genotype"):
         task.run_episode(unready, 10)
+
+
+def test_parallel_threads_give_the_sequential_results():
+    """run_episode releases the GIL; tasks and networks share no state, so episodes run in
+    threads give exactly the sequential numbers."""
+    import threading
+    gens = genotypes()
+
+    def episodes(genotype, seed):
+        task, policy, *_ = setup_pair(genotype)
+        task.seed(seed)
+        return [task.run_episode(policy, 1000) for _ in range(20)]
+
+    expected = [episodes(g, 10 + k) for k, g in enumerate(gens)]
+    got = [None] * len(gens)
+
+    def worker(k):
+        got[k] = episodes(gens[k], 10 + k)
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(gens))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == expected

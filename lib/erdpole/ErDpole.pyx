@@ -210,6 +210,12 @@ cdef class PyErProblem:
             raise ValueError("run_episode: the network must read this task's observation buffer "
                              "(copyInput) and write its action buffer (copyOutput)")
         cdef EpisodeResult result
+        # The loop runs without the GIL (other threads may evaluate other tasks); these
+        # references keep every array C++ points into alive even if another thread
+        # re-registers a buffer meanwhile.
+        keep_alive = (self.obs_arr, self.act_arr, self.done_arr, net._genotype, net._input,
+                      net._output, net._neuronact, net._normalization)
         with nogil:
             result = run_episode[Dpole](net.cnet[0], self.task[0], maxsteps)
+        del keep_alive
         return result.total_reward, result.steps

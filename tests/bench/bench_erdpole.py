@@ -4,7 +4,8 @@ policy (LSTM 3-10-1), per-step Python loop vs the compiled run_episode.
     python tests/bench/bench_erdpole.py [--seconds 2]
 
 The reference evorobotpy trains xdpole at about 350k steps/s (0.7 us per double-pole step,
-1.6 us per LSTM update); the target is 3x that (5x aimed).
+1.6 us per LSTM update); the target is 3x that (5x aimed). Times are CPU time of this process (time.process_time),
+so other jobs sharing the cores disturb the figures less than wall-clock time would.
 """
 import argparse
 import time
@@ -45,10 +46,10 @@ def make_net(obs, act, nhiddens, architecture, genotype_seed=0, scale=None):
 def timed(run, seconds):
     """Runs `run()` (returning steps done) until `seconds` pass; returns steps per second."""
     run()                                         # warm-up
-    steps, start = 0, time.perf_counter()
-    while time.perf_counter() - start < seconds:
+    steps, start = 0, time.process_time()
+    while time.process_time() - start < seconds:
         steps += run()
-    return steps / (time.perf_counter() - start)
+    return steps / (time.process_time() - start)
 
 
 def per_step_cost(task, policy, seconds, episodes=200):
@@ -57,14 +58,14 @@ def per_step_cost(task, policy, seconds, episodes=200):
     step and uncapped, and the time difference is divided by the step difference."""
     def batch(maxsteps):
         task.seed(7)
-        steps, start = 0, time.perf_counter()
+        steps, start = 0, time.process_time()
         for _ in range(episodes):
             steps += task.run_episode(policy, maxsteps)[1]
-        return time.perf_counter() - start, steps
+        return time.process_time() - start, steps
     batch(1000)                                   # warm-up
     full, one = [], []
-    deadline = time.perf_counter() + seconds
-    while time.perf_counter() < deadline:         # minimum over repeats: least disturbed
+    deadline = time.process_time() + seconds
+    while time.process_time() < deadline:         # minimum over repeats: least disturbed
         full.append(batch(1000))
         one.append(batch(1))
     (t_full, s_full), (t_one, s_one) = min(full), min(one)
@@ -104,9 +105,9 @@ def balancing_genotype(seconds_budget=20.0):
     either way; long episodes only reduce the per-episode overhead)."""
     task, obs, act, done = make_task()
     best, best_len = None, -1
-    start = time.perf_counter()
+    start = time.process_time()
     k = 0
-    while time.perf_counter() - start < seconds_budget and best_len < 1000:
+    while time.process_time() - start < seconds_budget and best_len < 1000:
         policy, params = make_net(obs, act, 10, 3, genotype_seed=k, scale=1.0)
         length = sum(task.run_episode(policy, 1000)[1] for _ in range(3)) / 3
         if length > best_len:
