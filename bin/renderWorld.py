@@ -12,6 +12,11 @@ coordinates in pixels with y up, colours RGB in [0, 1]:
   2 line      x1, y1, x2, y2, r, g, b
   3 disk      x, y, radius, -, r, g, b
   4 rectangle x1, y1, x2, y2 (opposite corners), r, g, b
+
+Usage: `update(objs, info, ob, ac, nact)` after each step (the window opens on the first
+call when a display exists). Headless, record instead: `configure(window=False,
+record="episode.gif")` before the episode, `close()` after it to write the file;
+`save_png(last_frame(), "frame.png")` keeps one frame.
 """
 import importlib.util
 import os

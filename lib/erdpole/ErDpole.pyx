@@ -8,7 +8,13 @@ Start: each of x, x', th1, th1', th2, th2' uniform in (-r, r), r = 1.944, 1.215,
 Reward 1 per control step (0.02 s) while |x| <= 2.4 m and both |th| <= 0.628329 rad;
 the step that leaves these bounds returns 0 and sets done.
 
-Each PyErProblem owns its state, random generator and buffers; instances are independent.
+Physics: cart 1 kg; poles 0.1 kg / half-length 0.5 m and 0.05 kg / 0.25 m; hinge
+friction 2e-6; classical RK4, two steps of 0.01 s per control step. Differences from
+the reference: actions are clipped, the generator is std::mt19937_64 seeded with 0 until
+seed(), and a NaN state counts as failure.
+
+Each PyErProblem owns its state, random generator and buffers; instances are independent,
+and run_episode releases the GIL, so tasks can be evaluated in parallel threads.
 """
 from libc.stdint cimport int32_t, uint64_t
 from libcpp cimport bool as cbool
@@ -76,6 +82,11 @@ RENDER_DOUBLES = render_records * record_size
 
 
 cdef class PyErProblem:
+    """The double-pole task. Register float32 observation (3) and action (1) buffers and an
+    int32 done flag (1) with copyObs/copyAct/copyDone, then reset() and step(), or run a
+    whole episode with run_episode(net, maxsteps). render() writes 10-double drawing
+    records (track, end stops, cart, wheels, poles; pixels, 50 px/m, centre x = 200 px;
+    colours RGB in [0, 1]) into the copyDobj buffer, closed by a type-0 record."""
     cdef Dpole* task
     # references to the arrays handed to C++, so they outlive their registration
     cdef object obs_arr, act_arr, done_arr, dobj_arr
