@@ -15,6 +15,7 @@ import seeding
 from errors import UsageError
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
+DISPLAY_DOUBLES = 1000      # room for 100 drawing records of an Er task
 
 
 class Policy:
@@ -215,9 +216,11 @@ class ErPolicy(Policy):
         super().__init__(config, env.ninputs, env.noutputs, env.low, env.high,
                          nrobots=nrobots, heterogeneous=heterogeneous)
         self.done = np.zeros(1, dtype=np.int32)
+        self.dobj = np.zeros(DISPLAY_DOUBLES, dtype=np.float64)   # what render() draws
         env.copyObs(self.ob)
         env.copyAct(self.ac)
         env.copyDone(self.done)
+        env.copyDobj(self.dobj)
 
     def seed_episodes(self, seed):
         super().seed_episodes(seed)

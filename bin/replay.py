@@ -30,34 +30,34 @@ def load_genotype_file(path):
     return values
 
 
-class Frames:
-    """Collects RGB frames and writes them as a GIF or MP4."""
+class PngRecorder:
+    """Keeps the last frame of the test episodes and writes it as a PNG."""
 
     def __init__(self, path):
-        ext = os.path.splitext(path)[1].lower()
-        if ext not in (".gif", ".mp4"):
-            raise UsageError(f"cannot record to {path}: use a .gif or .mp4 file name")
-        self.path, self.frames = path, []
+        self.path, self.frame = path, None
 
-    def add(self, frame):
-        if frame is not None:
-            self.frames.append(np.asarray(frame, dtype=np.uint8))
+    def append(self, frame):
+        self.frame = frame
 
-    def write(self):
-        import imageio.v2 as imageio
-        if not self.frames:
-            raise UsageError("nothing was rendered to record")
-        if self.path.lower().endswith(".mp4"):
-            try:
-                imageio.mimsave(self.path, self.frames, fps=30)
-            except (ImportError, ValueError, RuntimeError) as err:
-                raise UsageError(f"cannot write MP4 ({err}); pip install imageio-ffmpeg or use .gif") from None
-        else:
-            imageio.mimsave(self.path, self.frames, duration=1000 / 30, loop=0)
-        print(f"wrote {len(self.frames)} frames to {self.path}")
+    def close(self):
+        import renderWorld
+        if self.frame is None:
+            raise UsageError("nothing was rendered to save")
+        renderWorld.save_png(self.frame, self.path)
 
 
-def test(policy, seed, genotype_path=None, watcher=None, frames=None):
+def make_recorder(path):
+    """-o FILE: .gif or .mp4 record every frame, .png keeps the last one."""
+    import renderWorld
+    if path.lower().endswith(".png"):
+        return PngRecorder(path)
+    try:
+        return renderWorld.FrameRecorder(path, fps=30)
+    except (ValueError, RuntimeError) as err:
+        raise UsageError(f"cannot record to {path}: {err}") from None
+
+
+def test(policy, seed, genotype_path=None, watcher=None):
     """Run the test episodes and print the reference's lines; return the mean fitness."""
     if genotype_path:
         policy.load_genotype(load_genotype_file(genotype_path), source=genotype_path)
@@ -73,25 +73,45 @@ def test(policy, seed, genotype_path=None, watcher=None, frames=None):
     if ntrials > 1:
         print(f"Average Fit {fitness:.2f} Steps {steps / ntrials:.2f}")
     print(f"Postevaluation: Average Fitness {fitness:.2f} Total Steps {steps}")
-    if frames is not None:
-        frames.write()
     return fitness
 
 
 def run(config, args):
-    """es.py -t / -T: build the problem with the right rendering and replay."""
+    """es.py -t / -T: build the problem with the right rendering and replay.
+
+    -t shows the world: the Gymnasium window (or its frames when recording), or for the
+    Er tasks the world drawn by renderWorld. -T shows the network's bars instead.
+    """
     import problems
+    import renderWorld
     path = os.path.join(args.outdir, args.testfile) if args.testfile else None
-    frames = Frames(args.video) if args.video else None
+    recorder = make_recorder(args.video) if args.video else None
     is_er = config.adapt.environment in problems.ER_TASKS
+    gym_frames = not is_er and args.test == 1
     render_mode = None
-    if not is_er and args.test == 1:
-        render_mode = "rgb_array" if frames else ("human" if has_display() else None)
+    if gym_frames:
+        render_mode = "rgb_array" if recorder else ("human" if has_display() else None)
     policy = problems.make_policy(config, render_mode=render_mode)
     print(policy.describe())
-    watcher = None
-    if frames is not None and render_mode == "rgb_array":
-        watcher = lambda trial, step, reward, total: frames.add(policy.env.render())  # noqa: E731
-    elif render_mode is None and frames is None and not has_display():
-        print("No display: showing numbers only (use -o episode.gif to record the episodes)")
-    test(policy, args.seed, path, watcher=watcher, frames=frames)
+    if gym_frames and recorder:
+        def watcher(trial, step, reward, total):
+            recorder.append(policy.env.render())
+    elif gym_frames:
+        watcher = None      # Gymnasium's human mode draws by itself; headless: numbers only
+        if render_mode is None:
+            print("No display: showing numbers only (use -o episode.gif to record the episodes)")
+    else:
+        renderer = renderWorld.Renderer(window=has_display(), recorder=recorder)
+        recorder = renderer   # closing the renderer writes the recording
+
+        def watcher(trial, step, reward, total):
+            objs = None
+            if is_er and args.test == 1:
+                policy.env.render()
+                objs = policy.dobj
+            renderer.update(objs, f"Trial {trial} Step {step} Fit {reward:.2f} {total:.2f}",
+                            policy.ob, policy.ac, policy.nact)
+    test(policy, args.seed, path, watcher=watcher)
+    if recorder is not None:
+        recorder.close()
+        print(f"wrote {args.video}")
