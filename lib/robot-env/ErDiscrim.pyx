@@ -1,0 +1,77 @@
+# distutils: language = c++
+"""ErDiscrim: a Khepera must find a small cylinder in a walled arena and stay near it.
+
+`PyErProblem` follows the reference task API (reset, step returning the reward, render,
+seed, copyObs/copyAct/copyDone/copyDobj, ninputs, noutputs, low, high); `run_episode`
+runs a whole episode in C++ with an evonet network. See doc/infrared.md for the sensors.
+"""
+include "robotenv_decl.pxi"
+include "task_wrapper.pxi"
+
+cdef extern from "erdiscrim.h" namespace "robotenv":
+    cdef cppclass CTask "robotenv::ErDiscrim":
+        CTask()
+        void seed(uint64_t)
+        TaskBuffers& buffers()
+        void reset()
+        double step()
+        cbool done()
+        int render_records_needed()
+        cbool render(double*, int)
+        World& world()
+        vector[Robot]& robots()
+        int cylinder_index()
+        void observe()
+
+
+cdef class PyErProblem(_ErProblemBase):
+    """One independent ErDiscrim task (its own world, robot and random numbers; seed 0
+    until seed() is called)."""
+    cdef CTask task
+
+    def __cinit__(self):
+        self._buf = &self.task.buffers()
+        self._ninputs, self._noutputs, self._nrobots = 8, 2, 1
+        self._records = self.task.render_records_needed()
+
+    cdef int _done_flag(self):
+        return self.task.done()
+
+    def seed(self, s):
+        self.task.seed(<uint64_t>int(s))
+
+    def reset(self):
+        """New cylinder and robot positions; writes the first observation."""
+        self._require_buffers()
+        self.task.reset()
+
+    def step(self):
+        """Reads the actions, moves the robot, writes observation and done; returns the reward."""
+        self._require_buffers()
+        return self.task.step()
+
+    def render(self):
+        """Fills the display buffer (1 px per mm)."""
+        self._require_dobj()
+        self.task.render(self._dobj_ptr, self._dobj_len)
+
+    def pose(self):
+        """(x, y, theta) of the robot."""
+        cdef Robot* r = &self.task.robots()[0]
+        return (r.x, r.y, r.theta)
+
+    def cylinder(self):
+        """(x, y, radius) of the cylinder."""
+        cdef Object* o = &self.task.world().objects[self.task.cylinder_index()]
+        return (o.x, o.y, o.radius)
+
+    def set_pose(self, double x, double y, double theta):
+        """Place the robot by hand (for tests) and rewrite the observation."""
+        self._require_buffers()
+        self.task.robots()[0].place(x, y, theta)
+        self.task.observe()
+
+    def set_cylinder(self, double x, double y):
+        """Move the cylinder by hand (for tests)."""
+        cdef Object* o = &self.task.world().objects[self.task.cylinder_index()]
+        o.x, o.y = x, y

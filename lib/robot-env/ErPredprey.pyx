@@ -1,0 +1,101 @@
+# distutils: language = c++
+"""ErPredprey: a predator MarXbot (robot 0) must catch a faster prey MarXbot (robot 1).
+
+`PyErProblem(maxsteps=1000)` follows the reference task API; the episode length is the
+`maxsteps` attribute (set it from the experiment's [POLICY] maxsteps; nothing is read
+from files). `run_episode` runs a whole episode in C++ with an evonet network.
+"""
+include "robotenv_decl.pxi"
+include "task_wrapper.pxi"
+
+cdef extern from "erpredprey.h" namespace "robotenv":
+    cdef cppclass CTask "robotenv::ErPredprey":
+        CTask(int)
+        void seed(uint64_t)
+        TaskBuffers& buffers()
+        int steps()
+        void set_steps(int)
+        void reset()
+        double step()
+        cbool done()
+        int time()
+        int render_records_needed()
+        cbool render(double*, int)
+        vector[Robot]& robots()
+        void observe()
+
+
+cdef class PyErProblem(_ErProblemBase):
+    """One independent predator-prey task. Its reset is deterministic (no randomness)."""
+    cdef CTask* task
+
+    def __cinit__(self, maxsteps=1000):
+        self.task = new CTask(1000)
+        self._buf = &self.task.buffers()
+        self._ninputs, self._noutputs, self._nrobots = 24, 2, 2
+        self._records = self.task.render_records_needed()
+
+    def __init__(self, maxsteps=1000):
+        self.maxsteps = maxsteps
+
+    def __dealloc__(self):
+        del self.task
+
+    @property
+    def maxsteps(self):
+        """Episode length in steps (the time input and the reward are relative to it)."""
+        return self.task.steps()
+
+    @maxsteps.setter
+    def maxsteps(self, value):
+        if int(value) != value or value < 1:
+            raise ValueError(f"maxsteps must be a positive integer, got {value!r}")
+        self.task.set_steps(int(value))
+
+    @property
+    def steps(self):
+        """Same as maxsteps (the reference's name)."""
+        return self.task.steps()
+
+    @steps.setter
+    def steps(self, value):
+        self.maxsteps = value
+
+    cdef int _done_flag(self):
+        return self.task.done()
+
+    def seed(self, s):
+        """Accepted for API compatibility; the task uses no random numbers."""
+        self.task.seed(<uint64_t>int(s))
+
+    def reset(self):
+        self._require_buffers()
+        self.task.reset()
+
+    def step(self):
+        """Moves predator then prey; returns 1 - t/maxsteps on a catch, else 0."""
+        self._require_buffers()
+        return self.task.step()
+
+    def render(self):
+        """Fills the display buffer (0.12 px per mm)."""
+        self._require_dobj()
+        self.task.render(self._dobj_ptr, self._dobj_len)
+
+    @property
+    def time(self):
+        return self.task.time()
+
+    def pose(self, int i):
+        if i not in (0, 1):
+            raise IndexError(f"robot index must be 0 or 1, got {i}")
+        cdef Robot* r = &self.task.robots()[i]
+        return (r.x, r.y, r.theta)
+
+    def set_pose(self, int i, double x, double y, double theta):
+        """Place robot i by hand (for tests) and rewrite the observation."""
+        if i not in (0, 1):
+            raise IndexError(f"robot index must be 0 or 1, got {i}")
+        self._require_buffers()
+        self.task.robots()[i].place(x, y, theta)
+        self.task.observe()

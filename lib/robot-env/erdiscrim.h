@@ -1,0 +1,47 @@
+// ErDiscrim: a Khepera in a 400 x 400 mm arena must find a small cylinder and stay
+// within 100 mm of its centre; any collision ends the episode.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "rng.h"
+#include "robot.h"
+#include "task_buffers.h"
+#include "world.h"
+
+namespace robotenv {
+
+class ErDiscrim {
+public:
+    static constexpr int kInputs = 8, kOutputs = 2, kRobots = 1;
+    static constexpr double kLow = -1.0, kHigh = 1.0;
+    static constexpr double kNoiseStd = 0.03;
+    static constexpr double kNearDistance = 27.5 + 12.5 + 60.0;  // mm between centres
+
+    ErDiscrim();
+    void seed(uint64_t s) { rng_.seed_with(s); }
+    TaskBuffers& buffers() { return buf_; }
+
+    void reset();
+    double step();
+    bool done() const { return done_; }
+    int render_records_needed() const;
+    bool render(double* dobj, int capacity_doubles) const;
+
+    // direct access, for tests that place things by hand
+    World& world() { return world_; }
+    std::vector<Robot>& robots() { return robots_; }
+    int cylinder_index() const { return cylinder_; }
+    void observe();
+
+private:
+
+    World world_;
+    int cylinder_;
+    std::vector<Robot> robots_;
+    Rng rng_;
+    TaskBuffers buf_;
+    bool done_ = false;
+};
+
+}  // namespace robotenv

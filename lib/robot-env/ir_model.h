@@ -1,0 +1,27 @@
+// Geometric infrared proximity model (8 sensors), calibrated on real robots' measured
+// responses; equations and fitted constants are in doc/infrared.md and ir_constants.h.
+#pragma once
+#include <vector>
+
+#include "ir_constants.h"
+#include "robot.h"
+#include "world.h"
+
+namespace robotenv {
+
+enum IrClass { kIrWall = 0, kIrCylinder = 1, kIrSmallCylinder = 2 };
+
+// Constants for a robot model (the ePuck borrows the Khepera's, see doc/infrared.md).
+const IrRobotConstants& ir_constants(Model m);
+
+// Adds to out[0..7] the response to one object whose nearest point lies `gap` mm from
+// the body, at `bearing` rad from the heading (counter-clockwise). For cylinders the
+// bearing is that of the centre and obj_radius its radius. Not capped.
+void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
+                     double obj_radius, double gap, double bearing, double out[8]);
+
+// Activations of robot `index`'s sensors: every wall, cylinder and other robot (seen as
+// a large cylinder) summed, each sensor capped at 1.
+void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8]);
+
+}  // namespace robotenv

@@ -1,0 +1,120 @@
+#include "robot.h"
+
+#include <cmath>
+
+namespace robotenv {
+
+namespace {
+const RobotModel kModels[3] = {
+    {"khepera", 27.5, 53.0, 144.0},
+    {"epuck", 35.0, 55.0, 200.0},
+    {"marxbot", 85.0, 104.0, 360.0},
+};
+}  // namespace
+
+const RobotModel& robot_model(Model m) { return kModels[static_cast<int>(m)]; }
+
+Robot::Robot(Model m) : model(m) {
+    const RobotModel& rm = robot_model(m);
+    radius = rm.radius;
+    axle = rm.axle;
+    vmax = rm.vmax;
+}
+
+void Robot::place(double x_, double y_, double theta_) {
+    x = x_;
+    y = y_;
+    theta = wrap_angle_2pi(theta_);
+}
+
+double wrap_angle_2pi(double a) {
+    const double two_pi = 2.0 * kPi;
+    if (a >= 0.0 && a < two_pi) return a;
+    a = std::fmod(a, two_pi);
+    if (a < 0.0) a += two_pi;
+    if (a >= two_pi) a -= two_pi;  // fmod of a tiny negative value can round up to 2pi
+    return a;
+}
+
+double wrap_angle_pi(double a) {
+    const double two_pi = 2.0 * kPi;
+    if (a >= -kPi && a < kPi) return a;
+    a = std::fmod(a + kPi, two_pi);
+    if (a < 0.0) a += two_pi;
+    return a - kPi;
+}
+
+WheelSteps wheel_steps(const Robot& r, double a0, double a1) {
+    const double scale = r.vmax * kControlStep;
+    if (r.motor_mode == 0) return {a0 * scale, a1 * scale};
+    const double s = (a0 + 1.0) / 2.0 * scale;
+    const double d = (a1 + 1.0) / 2.0;
+    if (d < 0.5) return {s * (1.0 - 4.0 * (0.5 - d)), s};
+    return {s, s * (1.0 - 4.0 * (d - 0.5))};
+}
+
+void arc_move(Robot& r, WheelSteps w) {
+    const double vl = w.left, vr = w.right, half_pi = kPi / 2.0;
+    if (std::fabs(vl - vr) < 1e-5) {
+        r.x += vr * std::cos(r.theta);
+        r.y += vr * std::sin(r.theta);
+        return;
+    }
+    double theta_new;
+    if (vl < vr) {  // turning left around a centre on the left
+        const double omega = (vr - vl) / r.axle;
+        theta_new = r.theta + omega;
+        const double radius = vl / omega + r.axle / 2.0;
+        r.x += radius * (std::cos(theta_new - half_pi) - std::cos(r.theta - half_pi));
+        r.y += radius * (std::sin(theta_new - half_pi) - std::sin(r.theta - half_pi));
+    } else {        // turning right
+        const double omega = (vl - vr) / r.axle;
+        theta_new = r.theta - omega;
+        const double radius = vr / omega + r.axle / 2.0;
+        r.x += radius * (std::cos(theta_new + half_pi) - std::cos(r.theta + half_pi));
+        r.y += radius * (std::sin(theta_new + half_pi) - std::sin(r.theta + half_pi));
+    }
+    r.theta = wrap_angle_2pi(theta_new);
+}
+
+int collision(const World& world, const std::vector<Robot>& robots, int index) {
+    const Robot& me = robots[index];
+    int hit = 0;
+    const int nobj = static_cast<int>(world.objects.size());
+    for (int i = 0; i < nobj; ++i) {
+        const Object& o = world.objects[i];
+        double dist;
+        if (o.shape == Shape::Wall) {
+            const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
+            dist = std::hypot(me.x - p.x, me.y - p.y) - me.radius;
+        } else if (o.shape == Shape::Light) {
+            continue;  // bulbs hang above the arena
+        } else {
+            dist = std::hypot(me.x - o.x, me.y - o.y) - (me.radius + o.radius);
+        }
+        if (dist <= 0.0) hit = -(i + 1);
+    }
+    const int nrob = static_cast<int>(robots.size());
+    for (int j = 0; j < nrob; ++j) {
+        if (j == index) continue;
+        const Robot& other = robots[j];
+        if (std::hypot(me.x - other.x, me.y - other.y) - (me.radius + other.radius) < 0.0)
+            hit = j + 1;
+    }
+    return hit;
+}
+
+int move_robot(const World& world, std::vector<Robot>& robots, int index, double a0, double a1) {
+    Robot& r = robots[index];
+    const double x0 = r.x, y0 = r.y, theta0 = r.theta;
+    arc_move(r, wheel_steps(r, a0, a1));
+    const int hit = collision(world, robots, index);
+    if (hit != 0) {
+        r.x = x0;
+        r.y = y0;
+        r.theta = theta0;
+    }
+    return hit;
+}
+
+}  // namespace robotenv

@@ -1,0 +1,179 @@
+# Declarations of the C++ robot simulator and the helpers both task modules share:
+# buffer checks and `RobotWorld`, a small world for tests and experiments.
+# Included (not cimported) by ErDiscrim.pyx and ErPredprey.pyx.
+from libc.stdint cimport uint64_t
+from libcpp cimport bool as cbool
+from libcpp.vector cimport vector
+cimport numpy as cnp
+import numpy as np
+
+cnp.import_array()
+
+cdef extern from "world.h" namespace "robotenv":
+    cdef enum class Shape(int):
+        Wall, Cylinder, SmallCylinder, Light
+    cdef cppclass Object:
+        Shape shape
+        double x, y, x2, y2, radius
+    cdef cppclass World:
+        double width, height
+        vector[Object] objects
+        int add_wall(double, double, double, double)
+        int add_cylinder(double, double, double, cbool)
+        void add_arena(double, double)
+
+cdef extern from "robot.h" namespace "robotenv":
+    cdef enum class Model(int):
+        Khepera, EPuck, MarXbot
+    cdef cppclass Robot:
+        Robot()
+        Robot(Model)
+        Model model
+        double radius, axle, vmax, x, y, theta
+        int motor_mode
+        void place(double, double, double)
+    int move_robot(const World&, vector[Robot]&, int, double, double)
+    int collision(const World&, const vector[Robot]&, int)
+
+cdef extern from "ir_model.h" namespace "robotenv":
+    cdef cppclass IrRobotConstants:
+        pass
+    cdef enum IrClass:
+        kIrWall, kIrCylinder, kIrSmallCylinder
+    const IrRobotConstants& ir_constants(Model)
+    void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double*)
+    void infrared(const World&, const vector[Robot]&, int, double*)
+
+cdef extern from "sensors.h" namespace "robotenv":
+    void ground_gradient(const World&, const Robot&, float*)
+    void camera_sectors(const Robot&, const Robot&, float*)
+    double blob_size(const Robot&, const Robot&)
+    void laser(const World&, const vector[Robot]&, int, int, float*)
+
+cdef extern from "task_buffers.h" namespace "robotenv":
+    cdef cppclass TaskBuffers:
+        float* obs
+        const float* act
+        int* done
+        cbool ready()
+
+
+_MODELS = {"khepera": Model.Khepera, "epuck": Model.EPuck, "marxbot": Model.MarXbot}
+_IR_CLASSES = {"wall": 0, "cylinder": 1, "scylinder": 2}
+
+
+cdef Model _model(name) except *:
+    try:
+        return _MODELS[name]
+    except KeyError:
+        raise ValueError(f"unknown robot model {name!r}; expected one of {sorted(_MODELS)}") from None
+
+
+cdef void* _checked_data(arr, dtype, Py_ssize_t length, what, cbool at_least=False) except NULL:
+    """Pointer to a writable, C-contiguous NumPy array of the given dtype and length."""
+    if not isinstance(arr, np.ndarray):
+        raise TypeError(f"{what}: expected a numpy.ndarray of {np.dtype(dtype).name}, got {type(arr).__name__}")
+    if arr.dtype != np.dtype(dtype):
+        raise TypeError(f"{what}: expected dtype {np.dtype(dtype).name}, got {arr.dtype}")
+    if not arr.flags.c_contiguous:
+        raise ValueError(f"{what}: the array must be C-contiguous (use numpy.ascontiguousarray)")
+    if not arr.flags.writeable:
+        raise ValueError(f"{what}: the array must be writable")
+    if at_least and arr.size < length:
+        raise ValueError(f"{what}: expected at least {length} elements, got {arr.size}")
+    if not at_least and arr.size != length:
+        raise ValueError(f"{what}: expected {length} elements, got {arr.size}")
+    if arr.size == 0:
+        raise ValueError(f"{what}: empty array")
+    return cnp.PyArray_DATA(arr)
+
+
+def ir_response(model, objclass, double gap, double bearing, double obj_radius=0.0):
+    """The 8 infrared activations (uncapped) of a `model` robot ("khepera", "epuck",
+    "marxbot") for one object of class "wall", "cylinder" or "scylinder" whose nearest
+    point lies `gap` mm from the body at `bearing` rad from the heading (for cylinders:
+    the bearing of the centre, obj_radius its radius)."""
+    if objclass not in _IR_CLASSES:
+        raise ValueError(f"unknown object class {objclass!r}; expected one of {sorted(_IR_CLASSES)}")
+    cdef Model m = _model(model)
+    cdef double r = {"khepera": 27.5, "epuck": 35.0, "marxbot": 85.0}[model]
+    out = np.zeros(8)
+    cdef double[::1] o = out
+    add_ir_response(ir_constants(m), r, <IrClass><int>_IR_CLASSES[objclass], obj_radius, gap, bearing, &o[0])
+    return out
+
+
+cdef class RobotWorld:
+    """A free-form world of walls, cylinders and robots, to drive the simulator directly."""
+    cdef World world
+    cdef vector[Robot] robots
+
+    def add_wall(self, double x, double y, double x2, double y2):
+        return self.world.add_wall(x, y, x2, y2)
+
+    def add_arena(self, double width, double height):
+        self.world.add_arena(width, height)
+
+    def add_cylinder(self, double x, double y, double radius, small=False):
+        return self.world.add_cylinder(x, y, radius, bool(small))
+
+    def add_robot(self, model, double x, double y, double theta, vmax=None, int motor_mode=0):
+        cdef Robot r = Robot(_model(model))
+        r.place(x, y, theta)  # copies of a stack Robot are fine: it is a plain value type
+        if vmax is not None:
+            r.vmax = vmax
+        if motor_mode not in (0, 1):
+            raise ValueError(f"motor_mode must be 0 or 1, got {motor_mode}")
+        r.motor_mode = motor_mode
+        self.robots.push_back(r)
+        return self.robots.size() - 1
+
+    cdef int _index(self, int i) except -1:
+        if i < 0 or i >= <int>self.robots.size():
+            raise IndexError(f"robot index {i} out of range (0..{self.robots.size() - 1})")
+        return i
+
+    def set_pose(self, int i, double x, double y, double theta):
+        self.robots[self._index(i)].place(x, y, theta)
+
+    def pose(self, int i):
+        cdef Robot* r = &self.robots[self._index(i)]
+        return (r.x, r.y, r.theta)
+
+    def radius(self, int i):
+        return self.robots[self._index(i)].radius
+
+    def move(self, int i, double a0, double a1):
+        """One control step with motor commands a0, a1 (not clipped here); returns the
+        collision code: 0, -(object index + 1) or (other robot index + 1)."""
+        return move_robot(self.world, self.robots, self._index(i), a0, a1)
+
+    def collision(self, int i):
+        return collision(self.world, self.robots, self._index(i))
+
+    def infrared(self, int i):
+        out = np.zeros(8)
+        cdef double[::1] o = out
+        infrared(self.world, self.robots, self._index(i), &o[0])
+        return out
+
+    def ground(self, int i):
+        out = np.zeros(5, np.float32)
+        cdef float[::1] o = out
+        ground_gradient(self.world, self.robots[self._index(i)], &o[0])
+        return out
+
+    def camera(self, int i, int j):
+        out = np.zeros(9, np.float32)
+        cdef float[::1] o = out
+        camera_sectors(self.robots[self._index(i)], self.robots[self._index(j)], &o[0])
+        o[8] = blob_size(self.robots[i], self.robots[j])
+        return out
+
+    def laser(self, int i, int nsectors=8):
+        if not 1 <= nsectors <= 8:
+            raise ValueError(f"nsectors must be in 1..8, got {nsectors}")
+        out = np.zeros(nsectors, np.float32)
+        cdef float[::1] o = out
+        laser(self.world, self.robots, self._index(i), nsectors, &o[0])
+        return out
