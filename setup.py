@@ -23,9 +23,13 @@ def cpp_module(name, pyx, sources):
                      define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")])
 
 
+ROBOT_ENV = ["lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.cpp", "sensors.cpp")]
+
 EXTENSIONS = [
     cpp_module("net", "lib/evonet/net.pyx", EVONET),
     # extensions: the Er task modules are added below this line
+    cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erdiscrim.cpp"]),
+    cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erpredprey.cpp"]),
 ]
 
 setup(

@@ -50,6 +50,14 @@ cdef class PyErProblem(_ErProblemBase):
         self._require_buffers()
         return self.task.step()
 
+    def run_episode(self, netobj, int maxsteps):
+        """A whole episode in C++: reset, resetNet, then up to maxsteps of updateNet and
+        step until done. The same numbers as the per-step Python loop, to the last bit.
+        Returns (total_reward, steps)."""
+        cdef Evonet* net = self._episode_net(netobj, maxsteps)
+        cdef EpisodeResult r = run_episode(net[0], self.task, maxsteps)
+        return r.total_reward, r.steps
+
     def render(self):
         """Fills the display buffer (1 px per mm)."""
         self._require_dobj()

@@ -2,6 +2,15 @@
 # NumPy buffers (which are kept referenced here so they outlive their use by C++) and
 # the sizes. Included by ErDiscrim.pyx and ErPredprey.pyx after robotenv_decl.pxi.
 
+from net cimport PyEvonet, Evonet
+
+cdef extern from "episode.h" namespace "evo":
+    cdef cppclass EpisodeResult:
+        double total_reward
+        int steps
+    EpisodeResult run_episode[T](Evonet&, T&, int) except +
+
+
 cdef class _ErProblemBase:
     cdef TaskBuffers* _buf
     cdef int _ninputs, _noutputs, _nrobots, _records
@@ -70,6 +79,26 @@ cdef class _ErProblemBase:
                                       ("copyDone", self._done)) if a is None]
             raise RuntimeError("register the task's buffers first: call " + ", ".join(missing))
         return 0
+
+    cdef Evonet* _episode_net(self, netobj, int maxsteps) except NULL:
+        """The network of a run_episode call, after checking it drives this task."""
+        if not isinstance(netobj, PyEvonet):
+            raise TypeError(f"run_episode expects a net.PyEvonet, got {type(netobj).__name__}")
+        cdef PyEvonet pn = <PyEvonet>netobj
+        if maxsteps < 0:
+            raise ValueError(f"maxsteps must be >= 0, got {maxsteps}")
+        self._require_buffers()
+        if not pn._ready:
+            raise RuntimeError("the network needs its genotype, input and output buffers first")
+        if pn._input is not self._obs or pn._output is not self._act:
+            raise ValueError("the network must read this task's observation buffer and write its "
+                             "action buffer (register the same arrays with copyInput/copyOutput)")
+        if pn.cnet.nnetworks() != self._nrobots or pn.cnet.ninputs() != self._ninputs \
+                or pn.cnet.noutputs() != self._noutputs:
+            raise ValueError(f"network sizes {pn.cnet.nnetworks()} x ({pn.cnet.ninputs()} in, "
+                             f"{pn.cnet.noutputs()} out) do not match the task's {self._nrobots} x "
+                             f"({self._ninputs}, {self._noutputs})")
+        return pn.cnet
 
     cdef int _require_dobj(self) except -1:
         if self._dobj is None:
