@@ -36,7 +36,8 @@ double ErDiscrim::step() {
     } else {
         const Object& cyl = world_.objects[cylinder_];
         const Robot& r = robots_[0];
-        if (std::hypot(r.x - cyl.x, r.y - cyl.y) < kNearDistance) reward = 1.0;
+        const double dx = r.x - cyl.x, dy = r.y - cyl.y;
+        if (dx * dx + dy * dy < kNearDistance * kNearDistance) reward = 1.0;
     }
     observe();
     *buf_.done = done_ ? 1 : 0;

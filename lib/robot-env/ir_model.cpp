@@ -17,14 +17,62 @@ double max_range(const IrRobotConstants& c, IrClass cls) {
     return c.object[cls].range * s;
 }
 
+// (1 - t^a)^b on [0, 1], tabulated: four pow() calls per sensor and object cost more
+// than all the rest of a step, and linear interpolation on 2048 intervals stays within
+// ~1e-5 of the formula (doc/infrared.md).
+class Falloff {
+public:
+    static constexpr int kIntervals = 2048;
+    Falloff(double a, double b) {
+        for (int i = 0; i <= kIntervals; ++i)
+            v_[i] = std::pow(1.0 - std::pow(static_cast<double>(i) / kIntervals, a), b);
+        v_[kIntervals] = 0.0;
+        v_[kIntervals + 1] = 0.0;
+    }
+    double operator()(double t) const {  // t in [0, 1)
+        const double u = t * kIntervals;
+        const int i = static_cast<int>(u);
+        return v_[i] + (u - i) * (v_[i + 1] - v_[i]);
+    }
+
+private:
+    double v_[kIntervals + 2];
+};
+
+struct ClassCurves {
+    Falloff distance, angle;
+    explicit ClassCurves(const IrClassConstants& k)
+        : distance(k.dist_q, k.dist_p), angle(k.angle_m, k.angle_n) {}
+};
+
+// Everything derived from one robot's constants: the tabulated curves and the sensor
+// directions as unit vectors.
+struct Derived {
+    ClassCurves curves[3];
+    double cos_phi[8], sin_phi[8];
+    explicit Derived(const IrRobotConstants& c)
+        : curves{ClassCurves(c.object[0]), ClassCurves(c.object[1]), ClassCurves(c.object[2])} {
+        for (int s = 0; s < 8; ++s) {
+            cos_phi[s] = std::cos(c.sensor_angle[s]);
+            sin_phi[s] = std::sin(c.sensor_angle[s]);
+        }
+    }
+};
+
+// Built once from the constant header and never modified afterwards.
+const Derived& derived(const IrRobotConstants& c) {
+    static const Derived khepera(kIr_khepera), marxbot(kIr_marxbot);
+    return &c == &kIr_marxbot ? marxbot : khepera;
+}
+
 // gain * (1 - x^q)^p * (1 - y^m)^n for x = seen/range, y = |off|/aperture, 0 outside.
-inline double response(const IrClassConstants& k, double range, double seen, double off) {
+inline double response(const IrClassConstants& k, const ClassCurves& f, double range,
+                       double seen, double off) {
     const double y = std::fabs(off) / k.aperture;
     if (y >= 1.0) return 0.0;
     const double x = std::max(seen, 0.0) / range;
     if (x >= 1.0) return 0.0;
-    return k.gain * std::pow(1.0 - std::pow(x, k.dist_q), k.dist_p) *
-           std::pow(1.0 - std::pow(y, k.angle_m), k.angle_n);
+    return k.gain * f.distance(x) * f.angle(y);
 }
 
 }  // namespace
@@ -33,25 +81,29 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
                      double obj_radius, double gap, double bearing, double out[8]) {
     const IrClassConstants& k = c.object[cls];
     if (gap >= max_range(c, cls)) return;  // the sensed gap is never shorter than the body gap
+    const Derived& d = derived(c);
+    const ClassCurves& f = d.curves[cls];
     const double rs = k.mount * body_radius;
+    const double cb = std::cos(bearing), sb = std::sin(bearing);
     if (cls == kIrWall) {
         for (int s = 0; s < 8; ++s) {
             const double off = wrap_angle_pi(c.sensor_angle[s] - bearing);
             if (std::fabs(off) >= k.aperture) continue;
-            const double seen = gap + rs * (1.0 - std::cos(off));
-            out[s] += response(k, k.range * c.sensitivity[s], seen, off);
+            const double cos_off = d.cos_phi[s] * cb + d.sin_phi[s] * sb;
+            const double seen = gap + rs * (1.0 - cos_off);
+            out[s] += response(k, f, k.range * c.sensitivity[s], seen, off);
         }
         return;
     }
     const double dc = body_radius + gap + obj_radius;
-    const double cx = dc * std::cos(bearing), cy = dc * std::sin(bearing);
+    const double cx = dc * cb, cy = dc * sb;
     for (int s = 0; s < 8; ++s) {
         const double phi = c.sensor_angle[s];
-        const double vx = cx - rs * std::cos(phi), vy = cy - rs * std::sin(phi);
+        const double vx = cx - rs * d.cos_phi[s], vy = cy - rs * d.sin_phi[s];
         const double off = wrap_angle_pi(std::atan2(vy, vx) - phi);
         if (std::fabs(off) >= k.aperture) continue;
-        const double seen = std::hypot(vx, vy) - obj_radius - (body_radius - rs);
-        out[s] += response(k, k.range * c.sensitivity[s], seen, off);
+        const double seen = std::sqrt(vx * vx + vy * vy) - obj_radius - (body_radius - rs);
+        out[s] += response(k, f, k.range * c.sensitivity[s], seen, off);
     }
 }
 
@@ -59,7 +111,8 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;
-    const double reach_wall = max_range(c, kIrWall);
+    const double reach[3] = {max_range(c, kIrWall), max_range(c, kIrCylinder),
+                             max_range(c, kIrSmallCylinder)};
     for (const Object& o : world.objects) {
         double dx, dy, gap, radius = 0.0;
         IrClass cls;
@@ -67,25 +120,26 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
             dx = p.x - me.x;
             dy = p.y - me.y;
-            gap = std::hypot(dx, dy) - me.radius;
-            if (gap >= reach_wall) continue;
+            gap = std::sqrt(dx * dx + dy * dy) - me.radius;
             cls = kIrWall;
         } else if (o.shape == Shape::Cylinder || o.shape == Shape::SmallCylinder) {
             dx = o.x - me.x;
             dy = o.y - me.y;
             radius = o.radius;
-            gap = std::hypot(dx, dy) - me.radius - radius;
+            gap = std::sqrt(dx * dx + dy * dy) - me.radius - radius;
             cls = o.shape == Shape::Cylinder ? kIrCylinder : kIrSmallCylinder;
         } else {
             continue;  // light bulbs are not seen by the proximity sensors
         }
+        if (gap >= reach[cls]) continue;  // skip the bearing's atan2 for far objects
         add_ir_response(c, me.radius, cls, radius, gap, std::atan2(dy, dx) - me.theta, out);
     }
     for (size_t j = 0; j < robots.size(); ++j) {
         if (static_cast<int>(j) == index) continue;
         const Robot& o = robots[j];
         const double dx = o.x - me.x, dy = o.y - me.y;
-        const double gap = std::hypot(dx, dy) - me.radius - o.radius;
+        const double gap = std::sqrt(dx * dx + dy * dy) - me.radius - o.radius;
+        if (gap >= reach[kIrCylinder]) continue;
         add_ir_response(c, me.radius, kIrCylinder, o.radius, gap, std::atan2(dy, dx) - me.theta, out);
     }
     for (int s = 0; s < 8; ++s) out[s] = std::min(out[s], 1.0);

@@ -86,11 +86,12 @@ int collision(const World& world, const std::vector<Robot>& robots, int index) {
         double dist;
         if (o.shape == Shape::Wall) {
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
-            dist = std::hypot(me.x - p.x, me.y - p.y) - me.radius;
+            dist = std::sqrt((me.x - p.x) * (me.x - p.x) + (me.y - p.y) * (me.y - p.y)) - me.radius;
         } else if (o.shape == Shape::Light) {
             continue;  // bulbs hang above the arena
         } else {
-            dist = std::hypot(me.x - o.x, me.y - o.y) - (me.radius + o.radius);
+            dist = std::sqrt((me.x - o.x) * (me.x - o.x) + (me.y - o.y) * (me.y - o.y)) -
+                   (me.radius + o.radius);
         }
         if (dist <= 0.0) hit = -(i + 1);
     }
@@ -98,7 +99,8 @@ int collision(const World& world, const std::vector<Robot>& robots, int index) {
     for (int j = 0; j < nrob; ++j) {
         if (j == index) continue;
         const Robot& other = robots[j];
-        if (std::hypot(me.x - other.x, me.y - other.y) - (me.radius + other.radius) < 0.0)
+        const double dx = me.x - other.x, dy = me.y - other.y;
+        if (std::sqrt(dx * dx + dy * dy) - (me.radius + other.radius) < 0.0)
             hit = j + 1;
     }
     return hit;
