@@ -50,8 +50,10 @@ struct ClassCurves {
 struct Derived {
     ClassCurves curves[3];
     double cos_phi[8], sin_phi[8];
+    double cos_aperture[3];
     explicit Derived(const IrRobotConstants& c)
         : curves{ClassCurves(c.object[0]), ClassCurves(c.object[1]), ClassCurves(c.object[2])} {
+        for (int k = 0; k < 3; ++k) cos_aperture[k] = std::cos(c.object[k].aperture);
         for (int s = 0; s < 8; ++s) {
             cos_phi[s] = std::cos(c.sensor_angle[s]);
             sin_phi[s] = std::sin(c.sensor_angle[s]);
@@ -100,9 +102,13 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
     for (int s = 0; s < 8; ++s) {
         const double phi = c.sensor_angle[s];
         const double vx = cx - rs * d.cos_phi[s], vy = cy - rs * d.sin_phi[s];
+        const double dist = std::sqrt(vx * vx + vy * vy);
+        // cheap rejection of sensors facing well away, before the atan2 (with a margin
+        // so rounding never rejects a sensor the exact test below would keep)
+        if (vx * d.cos_phi[s] + vy * d.sin_phi[s] < (d.cos_aperture[cls] - 1e-9) * dist) continue;
         const double off = wrap_angle_pi(std::atan2(vy, vx) - phi);
         if (std::fabs(off) >= k.aperture) continue;
-        const double seen = std::sqrt(vx * vx + vy * vy) - obj_radius - (body_radius - rs);
+        const double seen = dist - obj_radius - (body_radius - rs);
         out[s] += response(k, f, k.range * c.sensitivity[s], seen, off);
     }
 }
