@@ -94,6 +94,8 @@ def test_observation_noise_is_gaussian_then_clipped():
     pos = s[s > 0]
     # half-normal with sigma 0.03: mean sigma*sqrt(2/pi)
     assert pos.mean() == pytest.approx(0.03 * math.sqrt(2 / math.pi), rel=0.05)
+    assert np.mean(pos ** 2) == pytest.approx(0.03 ** 2, rel=0.05)
+    assert np.mean(pos > 0.06) == pytest.approx(2 * 0.02275, abs=0.01)  # beyond 2 sigma
 
 
 def test_reward_near_the_cylinder_and_collision_ends_the_episode():

@@ -8,34 +8,65 @@
 
 namespace robotenv {
 
+// Layer boundaries of the ziggurat for the standard normal (Marsaglia & Tsang, 128
+// layers): computed once, read-only afterwards.
+struct ZigguratTables {
+    static constexpr int kLayers = 128;
+    static constexpr double kTail = 3.442619855899;         // where the tail starts
+    static constexpr double kArea = 9.91256303526217e-3;    // area of each layer
+    double x[kLayers + 1];  // layer i spans widths x[i] (bottom) .. x[i+1] (top)
+    double f[kLayers + 1];  // exp(-x^2 / 2) at those widths
+    ZigguratTables() {
+        const double f_tail = std::exp(-0.5 * kTail * kTail);
+        x[0] = kArea / f_tail;  // base layer: rectangle up to kTail plus the tail
+        x[1] = kTail;
+        for (int i = 1; i < kLayers - 1; ++i)
+            x[i + 1] = std::sqrt(-2.0 * std::log(std::exp(-0.5 * x[i] * x[i]) + kArea / x[i]));
+        x[kLayers] = 0.0;
+        for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+    }
+    static const ZigguratTables& get() {
+        static const ZigguratTables tables;
+        return tables;
+    }
+};
+
 class Rng {
 public:
-    explicit Rng(uint64_t seed = 0) { seed_with(seed); }
-    void seed_with(uint64_t seed) { engine_.seed(seed); has_spare_ = false; }
+    explicit Rng(uint64_t seed = 0) : zig_(ZigguratTables::get()) { seed_with(seed); }
+    void seed_with(uint64_t seed) { engine_.seed(seed); }
 
     // uniform in [0, 1) with 53 random bits
     double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
-    // standard normal, Marsaglia's polar method (keeps the second value for the next call)
+    // standard normal by the ziggurat method: one 64-bit draw gives the layer (7 bits),
+    // the sign (1 bit) and the abscissa (53 bits); ~99% of draws end at the first test.
     double gaussian() {
-        if (has_spare_) { has_spare_ = false; return spare_; }
-        double u, v, s;
-        do {
-            u = 2.0 * uniform() - 1.0;
-            v = 2.0 * uniform() - 1.0;
-            s = u * u + v * v;
-        } while (s >= 1.0 || s == 0.0);
-        const double f = std::sqrt(-2.0 * std::log(s) / s);
-        spare_ = v * f;
-        has_spare_ = true;
-        return u * f;
+        for (;;) {
+            const uint64_t bits = engine_();
+            const int i = static_cast<int>(bits & 127);
+            const double sign = (bits & 128) ? -1.0 : 1.0;
+            const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * zig_.x[i];
+            if (x < zig_.x[i + 1]) return sign * x;          // inside the layer's core
+            if (i == 0) return sign * tail();                // beyond kTail
+            const double y = zig_.f[i] + uniform() * (zig_.f[i + 1] - zig_.f[i]);
+            if (y < std::exp(-0.5 * x * x)) return sign * x;  // under the curve's wedge
+        }
     }
 
 private:
+    double tail() {
+        double a, b;
+        do {
+            a = -std::log(1.0 - uniform()) / ZigguratTables::kTail;
+            b = -std::log(1.0 - uniform());
+        } while (b + b < a * a);
+        return ZigguratTables::kTail + a;
+    }
+
     std::mt19937_64 engine_;
-    double spare_ = 0.0;
-    bool has_spare_ = false;
+    const ZigguratTables& zig_;
 };
 
 }  // namespace robotenv
