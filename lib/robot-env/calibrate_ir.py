@@ -163,7 +163,7 @@ def header_text(fits):
         lines.append(f"// fit error (RMS / max abs) per table:")
         for c in CLASSES:
             lines.append(f"//   {robot}-{c}: {errors[c][0]:.4f} / {errors[c][1]:.4f}")
-        lines.append(f"constexpr IrRobotConstants kIr_{robot} = {{")
+        lines.append(f"inline constexpr IrRobotConstants kIr_{robot} = {{")
         lines.append("    {" + ", ".join(f"{v:.9g}" for v in phis) + "},")
         lines.append("    {" + ", ".join(f"{v:.9g}" for v in sens) + "},")
         lines.append("    {")

@@ -18,7 +18,7 @@ struct IrRobotConstants {
 //   khepera-wall: 0.0317 / 0.4647
 //   khepera-cylinder: 0.0236 / 0.5229
 //   khepera-scylinder: 0.0236 / 0.5229
-constexpr IrRobotConstants kIr_khepera = {
+inline constexpr IrRobotConstants kIr_khepera = {
     {-1.20824674, -0.733475829, -0.147103973, 0.276361573, 0.770908206, 1.29550587, 2.94124886, -2.90049273},
     {1, 0.981233501, 0.912374463, 0.799585569, 1.02685597, 1.17794676, 0.936517981, 1.18808424},
     {
@@ -32,7 +32,7 @@ constexpr IrRobotConstants kIr_khepera = {
 //   marxbot-wall: 0.0140 / 0.1622
 //   marxbot-cylinder: 0.0067 / 0.0450
 //   marxbot-scylinder: 0.0078 / 0.0579
-constexpr IrRobotConstants kIr_marxbot = {
+inline constexpr IrRobotConstants kIr_marxbot = {
     {-2.74858592, -1.96380306, -1.1777896, -0.393006731, 0.393009422, 1.17778691, 1.96380575, 2.74858323},
     {1, 0.999999987, 0.999999987, 0.999999987, 1.0034497, 1.0034497, 1.0034497, 1.0034497},
     {

@@ -61,7 +61,8 @@ struct Derived {
     }
 };
 
-// Built once from the constant header and never modified afterwards.
+// Built once from the constant header and never modified afterwards (the constants are
+// `inline constexpr`, one object program-wide, so the address test is sound).
 const Derived& derived(const IrRobotConstants& c) {
     static const Derived khepera(kIr_khepera), marxbot(kIr_marxbot);
     return &c == &kIr_marxbot ? marxbot : khepera;
