@@ -15,7 +15,6 @@ import os
 import sys
 
 import numpy as np
-from scipy.optimize import least_squares
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -105,6 +104,7 @@ def initial_phis(tables):
 
 def fit_robot(robot, data_dir):
     """Least squares over all of a robot's tables: shared sensor angles, per-class constants."""
+    from scipy.optimize import least_squares   # only the fit needs SciPy, not the tests
     names = sorted(set(TABLES[robot].values()))
     loaded = {nm: load_table(os.path.join(data_dir, nm + ".sample")) for nm in names}
     classes = [c for c in CLASSES if not (robot == "khepera" and c == "scylinder")]
