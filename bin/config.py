@@ -53,11 +53,11 @@ POLICY_OPTIONS = [
     Option("out_type", int, 2, "output activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("afunction", int, 2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("architecture", int, 0, "0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM"),
-    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 normalised columns, 2 uniform in [-wrange, wrange]"),
+    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 unit-norm incoming weights per unit, 2 uniform in [-wrange, wrange]"),
     Option("action_noise", int, 0, "0 none, 1 Gaussian of std action_noise_range, 2 evolvable std"),
     Option("action_noise_range", float, 0.01, "standard deviation of the action noise (action_noise = 1)"),
     Option("normalize", int, 0, "1: normalise observations with running mean and std"),
-    Option("clip", int, 0, "1: clip normalised observations to [-5, 5]"),
+    Option("clip", int, 0, "1: clip observations (after any normalisation) to [-5, 5]"),
     Option("wrange", float, 1.0, "half range of the uniform initialisation (winit = 2)"),
     Option("nbins", int, 1, "output neurons per action, decoded by argmax (1: direct output)"),
 ]

@@ -27,7 +27,7 @@ def load_stats(path):
 def main(argv):
     plt = pyplot()
     if len(argv) == 0:
-        paths = sorted(glob.glob("*statS*"))
+        paths = sorted(glob.glob("*statS*.npy"))
         if not paths:
             print("plotstat.py: no statS*.npy file in this folder", file=sys.stderr)
             return 2
