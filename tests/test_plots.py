@@ -1,0 +1,42 @@
+"""plotstat.py and plotave.py on files written by hand: PNGs without a display, the .st file."""
+import numpy as np
+
+from conftest import run_script
+
+
+def write_stats(folder, seed, rows):
+    np.save(folder / f"statS{seed}.npy", np.asarray(rows, dtype=np.float64).ravel())
+
+
+def test_plotstat_one_file_and_all_files_save_pngs(tmp_path):
+    write_stats(tmp_path, 1, [[100, 1, 0.5, 0, 0, 0], [200, 2, 1.5, 0, 0, 0]])
+    write_stats(tmp_path, 2, [[100, 3, 2.5, 0, 0, 0]])
+    one = run_script("plotstat.py", ["statS1.npy"], str(tmp_path))
+    assert one.returncode == 0, one.stderr
+    assert (tmp_path / "statS1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    every = run_script("plotstat.py", [], str(tmp_path))
+    assert every.returncode == 0, every.stderr
+    assert (tmp_path / "statS.png").exists()
+    again = run_script("plotstat.py", [], str(tmp_path))   # its own PNG must not be read back
+    assert again.returncode == 0, again.stderr
+
+
+def test_plotstat_errors_are_one_line(tmp_path):
+    result = run_script("plotstat.py", [], str(tmp_path))
+    assert result.returncode == 2 and "no statS" in result.stderr
+    np.save(tmp_path / "statS9.npy", np.zeros(7))
+    result = run_script("plotstat.py", ["statS9.npy"], str(tmp_path))
+    assert result.returncode == 2 and "multiple of 6" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_plotave_averages_bestgfit_and_writes_st_file(tmp_path):
+    folder = tmp_path / "xdemo"
+    folder.mkdir()
+    for seed, value in ((1, 10.0), (2, 20.0), (3, 60.0)):
+        (folder / f"S{seed}.fit").write_text(
+            f"Seed {seed} gen 5 eval 100 bestfit 1.00 bestgfit {value:.2f} centroid 0.00\n")
+    result = run_script("plotave.py", [], str(folder))
+    assert result.returncode == 0, result.stderr
+    # mean 30, population std sqrt(((20)^2 + 10^2 + 30^2)/3) = 21.60
+    assert "Average Generalization: 30.00 +-21.60 (3 S*.fit files)" in result.stdout
+    assert (folder / "xdemo.st").read_text().split() == ["10.000000", "20.000000", "60.000000"]
