@@ -287,7 +287,7 @@ def play(model, statistics, env_id, args):
 
 
 def main(argv):
-    if not argv or argv[0] in ("-h", "--help"):
+    if not argv:
         print(__doc__)
         return 0
     args = parse_arguments(argv)
