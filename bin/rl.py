@@ -11,7 +11,9 @@ Needs the optional extra: pip install torch==2.13.0 && pip install -e ".[rl]".
 The network has --num_layers hidden layers of --num_hidden tanh units (for the policy and
 the value function). Observations are normalised with running statistics (VecNormalize);
 the statistics are saved next to the model as <save_path>.vecnorm.pkl and read back with
---load_path. Runs are seeded (--seed) and deterministic on the CPU.
+--load_path. Runs are seeded (--seed) and deterministic on the CPU. A model loaded with --load_path
+keeps its network and PPO settings (the options below only shape new models) and goes
+on training for --num_timesteps steps (default 0: just load, e.g. to --play).
 
 The log folder (--log_dir) receives progress.csv, one row per PPO update (rollout of
 --n_steps * --num_env steps). Columns always present:
@@ -216,6 +218,18 @@ def load_model(base, venv, seed):
     return model
 
 
+def describe_network(model):
+    """"2x64 tanh" for the hidden layers of the policy (read from the model: a loaded one
+    keeps the layers it was trained with)."""
+    arch = model.policy_kwargs.get("net_arch", {})
+    layers = arch.get("pi", []) if isinstance(arch, dict) else arch
+    activation = model.policy_kwargs.get("activation_fn")
+    name = activation.__name__.lower() if activation else "tanh"
+    if layers and len(set(layers)) == 1:
+        return f"{len(layers)}x{layers[0]} {name}"
+    return f"{list(layers)} {name}"
+
+
 def save(model, venv, base):
     folder = os.path.dirname(base)
     if folder:
@@ -301,7 +315,7 @@ def main(argv):
     make_deterministic()
     venv = training_envs(env_id, args)
     model = load_model(args.load_path, venv, args.seed) if args.load_path else new_model(venv, args)
-    print(f"Environment {env_id} PPO {args.num_layers}x{args.num_hidden} tanh seed {args.seed} "
+    print(f"Environment {env_id} PPO {describe_network(model)} seed {args.seed} "
           f"num_timesteps {args.num_timesteps}")
     if args.num_timesteps > 0:
         train(model, venv, args)

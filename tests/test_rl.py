@@ -15,7 +15,9 @@ except ImportError as err:
     pytest.skip(f"the rl extra is not installed ({err}); pip install torch==2.13.0 && "
                 f"pip install -e '.[rl]'", allow_module_level=True)
 
+import rl
 from conftest import run_script
+from errors import UsageError
 
 # PPO settings that solve CartPole-v1 in few steps (8 environments, short rollouts,
 # many epochs): with seed 1 the deterministic policy already returns 500 after 20k steps.
@@ -31,6 +33,14 @@ TRIAL = re.compile(r"^Trial (\d+) Fit (-?[\d.]+) Steps (\d+)$", re.M)
 
 def trials(output):
     return [(int(k), float(f), int(s)) for k, f, s in TRIAL.findall(output)]
+
+
+def run_in_process(argv, folder, capsys, monkeypatch):
+    """rl.py's main() in this process: the same code path, without importing torch again."""
+    monkeypatch.chdir(folder)
+    capsys.readouterr()
+    assert rl.main([str(a) for a in argv]) == 0
+    return capsys.readouterr().out
 
 
 def read_progress(path):
@@ -78,12 +88,11 @@ def test_reloaded_model_plays_the_same_episodes(cartpole):
     assert "num_timesteps 0" in result.stdout       # loading alone trains nothing
 
 
-def test_checkpoint_can_be_played(cartpole):
+def test_checkpoint_can_be_played(cartpole, capsys, monkeypatch):
     folder, _ = cartpole
-    result = run_script("rl.py", ["--env", "CartPole-v1", "--load_path", "log/checkpoints/update00040",
-                                  "--play", "--n_eval_episodes", "2"], cwd=folder)
-    assert result.returncode == 0, result.stderr
-    assert [k for k, _, _ in trials(result.stdout)] == [0, 1]
+    output = run_in_process(["--env", "CartPole-v1", "--load_path", "log/checkpoints/update00040",
+                             "--play", "--n_eval_episodes", "2"], folder, capsys, monkeypatch)
+    assert [k for k, _, _ in trials(output)] == [0, 1]
 
 
 def test_progress_csv_has_the_documented_columns(cartpole):
@@ -126,10 +135,28 @@ def test_training_is_deterministic(cartpole, tmp_path):
     assert short == long
 
 
-def test_statistics_file_of_another_environment_is_rejected(cartpole, tmp_path):
+def test_statistics_file_of_another_environment_is_rejected(cartpole, monkeypatch):
     folder, _ = cartpole
-    result = run_script("rl.py", ["--env", "Acrobot-v1", "--load_path", str(folder / "model"),
-                                  "--play"], cwd=tmp_path)
-    assert result.returncode == 2
-    assert len(result.stderr.strip().splitlines()) == 1
-    assert "does not match" in result.stderr or "cannot run" in result.stderr
+    monkeypatch.chdir(folder)
+    with pytest.raises(UsageError, match="model.vecnorm.pkl does not match this environment"):
+        rl.main(["--env", "Acrobot-v1", "--load_path", "model", "--play"])
+
+
+def test_import_option_registers_an_environment(tmp_path, capsys, monkeypatch):
+    """--import MODULE: ids registered by any module can be trained and played."""
+    import gymnasium as gym
+    (tmp_path / "short_cartpole.py").write_text(
+        "import gymnasium as gym\n"
+        "gym.register('ShortCartPole-v0', entry_point='gymnasium.envs.classic_control:CartPoleEnv',\n"
+        "             max_episode_steps=30)\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    try:
+        output = run_in_process(["--import", "short_cartpole", "--env", "ShortCartPole-v0",
+                                 "--num_timesteps", 64, "--n_steps", 64, "--n_epochs", 1,
+                                 "--num_layers", 1, "--num_hidden", 8, "--play", "--n_eval_episodes", 2,
+                                 "--log_dir", "log"], tmp_path, capsys, monkeypatch)
+    finally:
+        gym.registry.pop("ShortCartPole-v0", None)
+    assert "PPO 1x8 tanh" in output
+    played = trials(output)
+    assert len(played) == 2 and all(steps <= 30 for _, _, steps in played)

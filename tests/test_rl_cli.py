@@ -61,3 +61,20 @@ def test_plotrl_skips_rows_before_the_first_episode(tmp_path):
         "time/total_timesteps,rollout/ep_rew_mean,time/fps\n"
         "100,,50\n200,12.5,50\n300,20,50\n")
     assert plotrl.load_progress(tmp_path / "progress.csv") == ([200.0, 300.0], [12.5, 20.0])
+
+
+def test_er_task_names_map_to_their_gymnasium_ids(tmp_path, monkeypatch):
+    """ErDiscrim -> ErDiscrim-v0, registered when a provider module (ergym) is imported."""
+    import gymnasium as gym
+    import rl
+    (tmp_path / "fake_er_provider.py").write_text(
+        "import gymnasium as gym\n"
+        "gym.register('ErDiscrim-v0', entry_point='gymnasium.envs.classic_control:CartPoleEnv')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(rl, "ID_PROVIDERS", ("fake_er_provider",))
+    had_id = "ErDiscrim-v0" in gym.registry
+    try:
+        assert rl.resolve_env_id("ErDiscrim", []) == "ErDiscrim-v0"
+    finally:
+        if not had_id:
+            gym.registry.pop("ErDiscrim-v0", None)
