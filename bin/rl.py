@@ -11,11 +11,12 @@ Needs the optional extra: pip install torch==2.13.0 && pip install -e ".[rl]".
 The network has --num_layers hidden layers of --num_hidden tanh units (for the policy and
 the value function). Observations are normalised with running statistics (VecNormalize);
 the statistics are saved next to the model as <save_path>.vecnorm.pkl and read back with
---load_path. Runs are seeded (--seed) and deterministic on the CPU. A model loaded with --load_path
-keeps its network and PPO settings (the options below only shape new models) and goes
-on training for --num_timesteps steps (default 0: just load, e.g. to --play).
+--load_path. Runs are seeded (--seed) and deterministic on the CPU. A model loaded with
+--load_path keeps its network and PPO settings (the options below only shape new
+models) and goes on training for --num_timesteps steps (default 0: just load, to --play).
 
-The log folder (--log_dir) receives progress.csv, one row per PPO update (rollout of
+The log folder (--log_dir) receives args.json (the options of the run), checkpoints/
+(with --save_interval) and progress.csv, one row per PPO update (a rollout of
 --n_steps * --num_env steps). Columns always present:
     time/total_timesteps   environment steps so far (all environments together)
     time/iterations        updates so far
@@ -53,8 +54,6 @@ ER_TASKS = ("ErDiscrim", "ErDpole", "ErPredprey")
 # modules that register Gymnasium ids when imported, tried in order for unknown ids
 ID_PROVIDERS = ("evobullet", "pybullet_envs_gymnasium", "balance_bot", "ergym")
 
-PROGRESS_COLUMNS = ("time/total_timesteps", "time/iterations", "time/time_elapsed", "time/fps",
-                    "rollout/ep_rew_mean", "rollout/ep_len_mean")
 VECNORM_SUFFIX = ".vecnorm.pkl"
 
 
