@@ -12,7 +12,9 @@ install: $(VENV)/.installed
 $(VENV)/.installed: $(SOURCES)
 	test -x $(PYTHON) || python3 -m venv $(VENV)
 	$(PYTHON) -m pip install --upgrade pip
-	$(PYTHON) -m pip install -e ".[test]" -e balance-bot
+	# the CPU build of torch first, so the rl extra does not pull a CUDA one
+	$(PYTHON) -m pip install "torch==2.13.0"
+	$(PYTHON) -m pip install -e ".[test,rl,ray]" -e balance-bot
 	touch $@
 
 demo: install

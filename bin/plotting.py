@@ -1,11 +1,10 @@
 """Shared by the plot scripts: show a figure where a display exists, else save a PNG."""
-import os
-import sys
+import display
 
 
 def pyplot():
     import matplotlib
-    if not (sys.platform in ("darwin", "win32") or os.environ.get("DISPLAY")):
+    if not display.available():
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt

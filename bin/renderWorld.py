@@ -23,6 +23,8 @@ import os
 
 import numpy as np
 
+import display
+
 WIDTH, HEIGHT = 610, 510
 RECORD_SIZE = 10
 BAR_SCALE = 20.0            # px per unit of value
@@ -40,8 +42,8 @@ BLACK = (0, 0, 0)
 
 
 def display_available():
-    """True when a window can be opened (an X11 or Wayland display is set)."""
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    """True when a window can be opened."""
+    return display.available()
 
 
 def record_colour(rec):

@@ -5,16 +5,12 @@ bestgS<s>.npy of a deterministic task gives back its bestgfit. Rendering: a wind
 a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherwise.
 """
 import os
-import sys
 
 import numpy as np
 
+import display
 import seeding
 from errors import UsageError
-
-
-def has_display():
-    return sys.platform in ("darwin", "win32") or bool(os.environ.get("DISPLAY"))
 
 
 def load_genotype_file(path):
@@ -90,7 +86,7 @@ def run(config, args):
     gym_frames = not is_er and args.test == 1
     render_mode = None
     if gym_frames:
-        render_mode = "rgb_array" if recorder else ("human" if has_display() else None)
+        render_mode = "rgb_array" if recorder else ("human" if display.available() else None)
     policy = problems.make_policy(config, render_mode=render_mode)
     print(policy.describe())
     if gym_frames and recorder:
@@ -101,7 +97,7 @@ def run(config, args):
         if render_mode is None:
             print("No display: showing numbers only (use -o episode.gif to record the episodes)")
     else:
-        renderer = renderWorld.Renderer(window=has_display(), recorder=recorder)
+        renderer = renderWorld.Renderer(window=display.available(), recorder=recorder)
         recorder = renderer   # closing the renderer writes the recording
 
         def watcher(trial, step, reward, total):
