@@ -34,6 +34,7 @@ class Context:
     centroid: np.ndarray = None
     sigma: float = 0.0
     normvector: np.ndarray = None
+    noise: np.ndarray = None       # the perturbations, when the evaluator shares our memory
 
 
 @dataclasses.dataclass
@@ -50,15 +51,30 @@ def perturbed(centroid, sigma, noise, sign, out=None):
     return out
 
 
+class Scratch:
+    """Per-evaluator buffers: the candidate vector and the last perturbation redrawn."""
+
+    def __init__(self, size):
+        self.candidate = np.empty(size)
+        self.noise = np.empty(size)
+        self.noise_key = None
+
+
 def job_params(job, context, scratch):
     if job.params is not None:
         return job.params
     t, index, sign = job.pair
-    noise = seeding.normal_vector(context.run_seed, t, index, len(context.centroid))
-    return perturbed(context.centroid, context.sigma, noise, sign, out=scratch)
+    if context.noise is not None:
+        noise = context.noise[index]
+    else:   # redraw it; the two members of a pair often come one after the other
+        if scratch.noise_key != (context.run_seed, t, index):
+            seeding.normal_vector(context.run_seed, t, index, len(context.centroid), out=scratch.noise)
+            scratch.noise_key = (context.run_seed, t, index)
+        noise = scratch.noise
+    return perturbed(context.centroid, context.sigma, noise, sign, out=scratch.candidate)
 
 
-def run_job(policy, job, context, scratch=None):
+def run_job(policy, job, context, scratch):
     policy.set_params(job_params(job, context, scratch))
     fitness, steps = policy.rollout(job.ntrials, job.seed)
     return Result(fitness, steps, policy.collected_stats)
@@ -76,7 +92,7 @@ class SerialEvaluator:
         self.policy.set_normalization_vector(context.normvector)
 
     def run(self, jobs):
-        scratch = np.empty(self.policy.nparams)
+        scratch = Scratch(self.policy.nparams)
         return [run_job(self.policy, job, self.context, scratch) for job in jobs]
 
     def close(self):
@@ -91,7 +107,7 @@ def _worker_main(connection, config):
     import problems
     try:
         policy = problems.make_policy(config)
-        context, scratch = None, np.empty(policy.nparams)
+        context, scratch = None, Scratch(policy.nparams)
         while True:
             message = connection.recv()
             if message[0] == "context":
@@ -122,6 +138,7 @@ class ProcessEvaluator:
             self.processes.append(process)
 
     def set_context(self, context):
+        context = dataclasses.replace(context, noise=None)   # workers redraw what they need
         for connection in self.connections:
             self._send(connection, ("context", context))
 

@@ -37,11 +37,11 @@ class EvoAlgo:
         self.elapsed_before = 0.0   # run time spent before the last resume
 
     # --- evaluation --------------------------------------------------------------------
-    def begin_generation(self, centroid=None, sigma=0.0):
+    def begin_generation(self, centroid=None, sigma=0.0, noise=None):
         """Normalisation from all statistics so far; tell the evaluator what jobs share."""
         self.policy.update_normalization()
         normvector = self.policy.normvector.copy() if self.policy.normalize else None
-        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector))
+        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector, noise))
 
     def evaluate_jobs(self, jobs):
         """Fitness of each job, in order; counts steps and gathers normalisation statistics."""

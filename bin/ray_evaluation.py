@@ -9,7 +9,9 @@ others); without it a local Ray instance starts with one CPU per worker.
 import os
 
 from errors import UsageError
-from evaluation import WorkerError, run_job
+import dataclasses
+
+from evaluation import Scratch, WorkerError, run_job
 
 
 def _import_ray():
@@ -35,10 +37,9 @@ class RayEvaluator:
             def __init__(self, config):
                 import sys
                 sys.path.insert(0, bin_folder)
-                import numpy as np
                 import problems
                 self.policy = problems.make_policy(config)
-                self.scratch = np.empty(self.policy.nparams)
+                self.scratch = Scratch(self.policy.nparams)
                 self.context = None
 
             def set_context(self, context):
@@ -51,6 +52,7 @@ class RayEvaluator:
         self.actors = [Worker.remote(config) for _ in range(workers)]
 
     def set_context(self, context):
+        context = dataclasses.replace(context, noise=None)   # actors redraw what they need
         self._get([actor.set_context.remote(context) for actor in self.actors])
 
     def _get(self, refs):

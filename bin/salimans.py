@@ -76,8 +76,8 @@ class Salimans(EvoAlgo):
 
     def generation(self):
         t, B, sigma, policy = self.generation_count, self.pairs, self.sigma, self.policy
-        self.begin_generation(self.theta, sigma)
         noise = self.perturbations(t)
+        self.begin_generation(self.theta, sigma, noise)
         jobs = [Job(policy.ntrials, self.episode_seed(t, b), pair=(t, b, sign))
                 for b in range(B) for sign in (1.0, -1.0)]
         if self.config.adapt.evalcenter:   # its episodes: those of a pair index after the last

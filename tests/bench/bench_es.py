@@ -2,12 +2,15 @@
 
 Uses a policy whose rollout costs nothing, so the time is the perturbations, candidate
 vectors, ranks, gradient, Adam step and checkpoint. Target: under 50 ms for 100,000
-parameters with 20 pairs.
+parameters with 20 pairs. Measured as CPU time of this process (the best of 10
+generations), so other programs on the machine do not inflate it.
 
     python3 tests/bench/bench_es.py
 """
 import os
-import sys
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # CPU time of one thread, like the episodes
+import sys  # noqa: E402
 import tempfile
 import time
 import types
@@ -30,10 +33,10 @@ def per_generation_ms(nparams, pairs=20, generations=10):
         best = float("inf")
         for g in range(1, generations + 1):
             algo.generation_count = g
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             algo.stats.append(algo.generation()[0])
             algo.save_checkpoint()
-            best = min(best, time.perf_counter() - t0)
+            best = min(best, time.process_time() - t0)
     return best * 1000
 
 
