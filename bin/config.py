@@ -40,6 +40,10 @@ ADAPT_OPTIONS = [
     Option("workers", int, 0, "processes evaluating candidates (0: one per core); results do not depend on it"),
     Option("backend", str, "processes", "where workers run: processes (this machine) or ray (a Ray cluster)"),
     Option("ray_address", str, "", "backend = ray: address of a running cluster (empty: start Ray locally)"),
+    Option("popsize", int, 80, "coevo2: individuals in each of the two populations (predators, prey)"),
+    Option("selsize", int, 10, "coevo2: competitors chosen and learners trained each generation"),
+    Option("esiterations", int, 20, "coevo2: ES iterations of each learner against its competitors"),
+    Option("generations", int, 1000, "coevo2: generations to run (the run also stops at maxmsteps)"),
 ]
 
 POLICY_OPTIONS = [
@@ -151,6 +155,10 @@ def _validate(config):
         (a.saveeach > 0, "[ADAPT] saveeach must be positive"),
         (a.workers >= 0, "[ADAPT] workers must be >= 0 (0: one per core)"),
         (a.backend in ("processes", "ray"), "[ADAPT] backend must be processes or ray"),
+        (a.popsize >= 2, "[ADAPT] popsize must be >= 2"),
+        (1 <= a.selsize <= a.popsize, "[ADAPT] selsize must be between 1 and popsize"),
+        (a.esiterations >= 1, "[ADAPT] esiterations must be >= 1"),
+        (a.generations >= 1, "[ADAPT] generations must be >= 1"),
         (p.ntrials >= 1, "[POLICY] ntrials must be >= 1"),
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),

@@ -9,7 +9,8 @@ Flags:
   -s SEED    random seed, default 1 (evolution needs a seed > 0)
   -n N       replications: seeds SEED, SEED+1, ..., SEED+N-1
   -a ALGO    algorithm, overrides [ADAPT] algo (Salimans, SSS, ssshc, CMAES, coevo2)
-  -t [FILE]  test: replay FILE (a bestgS/bestS/centroidS .npy), or a random policy
+  -t [FILE]  test: replay FILE (a bestgS/bestS/centroidS .npy), or a random policy;
+             coevo2: -t P-<g>-<k>, p-<g>-<k>, m-<g>-<step> or c-<file>-<file> (doc/algorithms.md)
   -T [FILE]  as -t, showing the network's activations instead of the world
   -d DIR     folder for the output files (and for -t's FILE), default the current one
   -o VIDEO   with -t/-T: also write the test episodes to VIDEO (.gif or .mp4)
@@ -104,7 +105,7 @@ def main(argv):
           f"maxmsteps {config.adapt.maxmsteps:g}m")
     if args.test:
         import replay
-        replay.run(config, args)
+        getattr(algo, "run_test", replay.run)(config, args)   # an algorithm may have its own tests
         return 0
     import evaluation
     import problems
