@@ -191,7 +191,7 @@ class Coevo2(EvoAlgo):
     def learn(self, side, learner, competitors, g, slot):
         """esiterations ES steps of `learner` against `competitors`, on a copy of its vector
         and moments. Returns ((vector, m, v, t), mean result before, mean result after)."""
-        P, B, sigma = self.popsize, self.pairs, self.sigma
+        B, sigma = self.pairs, self.sigma
         opponents = self.population(1 - side)[competitors]
         r = self.row(side, learner)
         theta = self.genomes[r].copy()
