@@ -16,6 +16,7 @@ import re
 import numpy as np
 
 import coevo2
+import display
 import evaluation
 import problems
 import replay
@@ -177,7 +178,7 @@ def best_against_best(arena, args, g, k, render):
 def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
     import renderWorld
     recorder = replay.make_recorder(args.video) if args.video else None
-    renderer = renderWorld.Renderer(window=replay.has_display(), recorder=recorder)
+    renderer = renderWorld.Renderer(window=display.available(), recorder=recorder)
     policy, results = arena.policy, np.empty((len(predators), len(prey)))
     try:
         for a, predator in enumerate(predators):
