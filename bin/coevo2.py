@@ -37,8 +37,6 @@ from salimans import WEIGHT_DECAY, Adam, centered_ranks
 
 PREDATORS, PREY = 0, 1
 SIDE_NAMES = ("predators", "prey")
-# stream tags of coevo2 (seeding.py's own tags are 1-4)
-MATCHES, CHOICES, INIT = 10, 11, 12
 MOMENTS_EVERY = 10     # Adam moments are saved with every tenth snapshot (and the last)
 
 
@@ -55,7 +53,7 @@ def check_config(config):
 
 def match_seed(seed):
     """The episode seed of every match of a run (and of its test commands)."""
-    return seeding.derive(seed, MATCHES)
+    return seeding.derive(seed, seeding.MATCHES)
 
 
 def match_jobs(episode_seed, predators, prey):
@@ -103,7 +101,7 @@ class Coevo2(EvoAlgo):
         P, n, policy = self.popsize, self.n, self.policy
         self.genomes = np.empty((2 * P, n))     # rows 0..P-1 predators, P..2P-1 prey
         for i in range(2 * P):
-            policy.net.seed(seeding.derive(self.seed, INIT, i))
+            policy.net.seed(seeding.derive(self.seed, seeding.INIT, i))
             policy.net.initWeights()
             half = PREDATORS if i < P else PREY
             self.genomes[i] = policy.params[half * n:(half + 1) * n]
@@ -158,7 +156,7 @@ class Coevo2(EvoAlgo):
         g, P = self.generation_count, self.popsize
         side = PREDATORS if g % 2 == 1 else PREY
         self.begin_generation()
-        rng = seeding.generator(self.seed, CHOICES, g)
+        rng = seeding.generator(self.seed, seeding.CHOICES, g)
         competitors = self.select_competitors(side, rng)
         learners = rng.choice(P, self.selsize, replace=False)
         trained, before, after = [], [], []

@@ -11,6 +11,9 @@ NOISE = 1        # parameter perturbations
 EPISODES = 2     # episode seeds of a candidate's evaluation
 NORMALIZE = 3    # which episodes collect normalisation statistics
 MUTATION = 4     # SSS mutations and other algorithm decisions
+MATCHES = 10     # coevo2: the episode seed of every match
+CHOICES = 11     # coevo2: competitors and learners of a generation
+INIT = 12        # coevo2: the initial networks
 
 POSTEVAL_OFFSET = 100000   # post-evaluation and test episodes use seed + 100000, as the original
 
