@@ -6,12 +6,12 @@ them up. It earns 1 for every step within 100 mm of the cylinder (centre to cent
 so a good robot must tell the cylinder from the walls, go there and stay.
 
 The script writes an experiment file (xdiscrim/ErDiscrim.ini with the budget and network
-given here) into --outdir, runs bin/es.py on it, and replays the best post-evaluated
+given here, and a step size and perturbation of 0.05 for a short run) into --outdir, runs bin/es.py on it, and replays the best post-evaluated
 robot (bestgS<seed>.npy) on the test episodes, printing where each one ends: the
 distance from the robot to the cylinder at the last step, and whether the robot is
 near it (< 100 mm, i.e. rewarded at the last step).
 
-    python3 exercises/ex6_discrim.py                          evolve 2 million steps, seed 1
+    python3 exercises/ex6_discrim.py                          evolve 10 million steps, seed 1
     python3 exercises/ex6_discrim.py --hiddens 3              a smaller network
     python3 exercises/ex6_discrim.py --test-noise 0.1         test with noisier sensors
     python3 exercises/ex6_discrim.py --genotype OUT/bestgS1.npy --test-noise 0.1
@@ -29,14 +29,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 BASE_INI = os.path.join(ROOT, "xdiscrim", "ErDiscrim.ini")
 NEAR_MM = 100.0        # the task's reward distance: 27.5 + 12.5 + 60 mm between centres
+# A short run needs larger steps than the shipped file's 0.01 and 0.02 (tuned for 350
+# million steps) to get anywhere within a few million.
+SHORT_RUN_SETTINGS = {("ADAPT", "stepsize"): 0.05, ("ADAPT", "noiseStdDev"): 0.05}
 
 if BIN not in sys.path:
     sys.path.insert(0, BIN)
 
 
-def write_experiment(path, budget, hiddens=None, architecture=None, overrides=None):
+def write_experiment(path, budget, hiddens=None, architecture=None, overrides=SHORT_RUN_SETTINGS):
     """xdiscrim/ErDiscrim.ini with maxmsteps = budget (millions of steps) and the given
-    network, written to `path`. `overrides`: {(section, option): value} for anything else."""
+    network, written to `path`. `overrides`: {(section, option): value} for anything else
+    (by default the larger step size and perturbations of a short run)."""
     parser = configparser.ConfigParser(interpolation=None)
     parser.optionxform = str
     parser.read(BASE_INI)
@@ -124,8 +128,8 @@ def report(results):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=1, help="evolution seed (default 1)")
-    parser.add_argument("--budget", type=float, default=2.0,
-                        help="millions of environment steps (default 2; the full experiment uses 350)")
+    parser.add_argument("--budget", type=float, default=10.0,
+                        help="millions of environment steps (default 10; the full experiment uses 350)")
     parser.add_argument("--hiddens", type=int, default=None, help="hidden units (default: the .ini's 10)")
     parser.add_argument("--architecture", type=int, default=None,
                         help="0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM (default: the .ini's 3)")

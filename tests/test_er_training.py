@@ -43,9 +43,9 @@ out_type = 2
 winit = 0
 """
 
-# xdiscrim/ErDiscrim.ini with 10 million steps instead of 350, and larger steps.
+# exercise 6's experiment: xdiscrim/ErDiscrim.ini with 10 million steps instead of 350,
+# and larger steps (ex6_discrim.SHORT_RUN_SETTINGS)
 DISCRIM_BUDGET = 10
-DISCRIM_OVERRIDES = {("ADAPT", "stepsize"): 0.05, ("ADAPT", "noiseStdDev"): 0.05}
 
 
 def fit_value(folder, seed, key):
@@ -84,8 +84,7 @@ def test_erdpole_short_run_beats_a_random_network(workdir):
 
 
 def test_erdiscrim_robot_ends_near_the_cylinder(workdir):
-    ini = ex6_discrim.write_experiment(os.path.join(workdir, "ex6.ini"), DISCRIM_BUDGET,
-                                       overrides=DISCRIM_OVERRIDES)
+    ini = ex6_discrim.write_experiment(os.path.join(workdir, "ex6.ini"), DISCRIM_BUDGET)
     random_policy = ex6_discrim.make_discrim_policy(ini, None, seed=1)
     random_results = ex6_discrim.test_episodes(random_policy, 1)
     assert len(random_results) == 20
