@@ -89,16 +89,13 @@ def run(config, args):
         render_mode = "rgb_array" if recorder else ("human" if display.available() else None)
     policy = problems.make_policy(config, render_mode=render_mode)
     print(policy.describe())
+    watcher, closing = None, recorder
+    drawn_by_us = not gym_frames and (display.available() or recorder is not None)
     if gym_frames and recorder:
         def watcher(trial, step, reward, total):
             recorder.append(policy.env.render())
-    elif gym_frames:
-        watcher = None      # Gymnasium's human mode draws by itself; headless: numbers only
-        if render_mode is None:
-            print("No display: showing numbers only (use -o episode.gif to record the episodes)")
-    else:
-        renderer = renderWorld.Renderer(window=display.available(), recorder=recorder)
-        recorder = renderer   # closing the renderer writes the recording
+    elif drawn_by_us:     # Er worlds and -T bars: renderWorld draws, in a window and/or a file
+        renderer = closing = renderWorld.Renderer(window=display.available(), recorder=recorder)
 
         def watcher(trial, step, reward, total):
             objs = None
@@ -107,7 +104,10 @@ def run(config, args):
                 objs = policy.dobj
             renderer.update(objs, f"Trial {trial} Step {step} Fit {reward:.2f} {total:.2f}",
                             policy.ob, policy.ac, policy.nact)
+    elif render_mode is None:   # nowhere to show frames: draw none (Er tasks stay in C++)
+        print("No display: showing numbers only (use -o episode.gif to record the episodes)")
     test(policy, args.seed, path, watcher=watcher)
-    if recorder is not None:
-        recorder.close()
+    if closing is not None:
+        closing.close()        # writes the recording
+    if args.video:
         print(f"wrote {args.video}")
