@@ -22,9 +22,17 @@
 #include "evonet_kernels.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+
+// gcc/clang on x86-64 ELF (Linux, BSD) can build a function for a given instruction set.
+#if defined(__x86_64__) && defined(__ELF__) && defined(__GNUC__)
+#define EVONET_HAVE_AVX2_BUILD 1
+#else
+#define EVONET_HAVE_AVX2_BUILD 0
+#endif
 
 namespace evo {
 
@@ -32,7 +40,7 @@ namespace {
 
 using namespace kernels;
 
-inline void setBias(const double* bias, int n, double* net) {
+EVO_INLINE void setBias(const double* bias, int n, double* net) {
     if (bias) std::memcpy(net, bias, sizeof(double) * n);
     else std::memset(net, 0, sizeof(double) * n);
 }
@@ -43,6 +51,20 @@ const char* activationName(int code) {
 }
 
 int inRange(int v, int lo, int hi, int fallback) { return (v >= lo && v <= hi) ? v : fallback; }
+
+// The AVX2 build of the step is used when the CPU has AVX2, unless the environment
+// variable EVONET_NO_AVX2 is set (non-empty): the tests use it to check that both builds
+// give the same bits.
+bool chooseAvx2() {
+#if EVONET_HAVE_AVX2_BUILD
+    const char* off = std::getenv("EVONET_NO_AVX2");
+    if (off && *off) return false;
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2");
+#else
+    return false;
+#endif
+}
 
 }  // namespace
 
@@ -106,8 +128,10 @@ Evonet::Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int 
 
     ownAct_.assign(static_cast<size_t>(nneur_) * nnets_, 0.0);
     act_ = ownAct_.data();
-    cell_.assign(static_cast<size_t>(nhid_) * nnets_, 0.0);
-    net_.assign(static_cast<size_t>(nneur_) * 4 + 4, 0.0);
+    cell_.assign(static_cast<size_t>(lstmPaddedUnits()) * nnets_, 0.0);
+    // scratch: net inputs of a layer, or the LSTM's gates and new hiddens (see updateLstm)
+    net_.assign(static_cast<size_t>(5 * lstmPaddedUnits() + nneur_), 0.0);
+    useAvx2_ = chooseAvx2();
     sum_.assign(nin_, 0.0);
     sumsq_.assign(nin_, 0.0);
     mean_.assign(nin_, 0.0);
@@ -208,7 +232,7 @@ void Evonet::resetNet() {
 
 // Observation statistics (raw values), normalisation and clipping, in place in the
 // caller's input buffer; then the processed inputs become the input activations.
-void Evonet::prepareInputs(float* x, double* a) {
+EVO_INLINE void Evonet::prepareInputs(float* x, double* a) {
     if (normphase_) {
         for (int i = 0; i < nin_; ++i) {
             const double v = x[i];
@@ -224,25 +248,22 @@ void Evonet::prepareInputs(float* x, double* a) {
     for (int i = 0; i < nin_; ++i) a[i] = x[i];
 }
 
-void Evonet::updateFeedForward(const double* p, double* a) {
+EVO_INLINE void Evonet::updateFeedForward(const double* p, double* a) {
     const double* bias = bias_ ? p : nullptr;
-    double* net = net_.data();
     int src = 0, nsrc = nin_, dst = nin_;
     for (size_t l = 0; l < layers_.size(); ++l) {
         const int m = layers_[l];
-        setBias(bias ? bias + (dst - nin_) : nullptr, m, net);
-        matvecAdd(p + blocks_[l].offset, a + src, m, nsrc, net);
-        activate(actHid_, net, a + dst, m);
+        denseLayer(p + blocks_[l].offset, bias ? bias + (dst - nin_) : nullptr, a + src, m, nsrc,
+                   actHid_, a + dst);
         src = dst;
         nsrc = m;
         dst += m;
     }
-    setBias(bias ? bias + nhid_ : nullptr, nout_, net);
-    matvecAdd(p + blocks_.back().offset, a + src, nout_, nsrc, net);
-    activate(actOut_, net, a + dst, nout_);
+    denseLayer(p + blocks_.back().offset, bias ? bias + nhid_ : nullptr, a + src, nout_, nsrc,
+               actOut_, a + dst);
 }
 
-void Evonet::updateRecurrent(const double* p, double* a) {
+EVO_INLINE void Evonet::updateRecurrent(const double* p, double* a) {
     const double* bias = bias_ ? p : nullptr;
     const int I = nin_, H = nhid_, O = nout_;
     double* net = net_.data();
@@ -256,7 +277,7 @@ void Evonet::updateRecurrent(const double* p, double* a) {
     activate(actOut_, net, a + I + H, O);
 }
 
-void Evonet::updateFullyRecurrent(const double* p, double* a) {
+EVO_INLINE void Evonet::updateFullyRecurrent(const double* p, double* a) {
     const int H = nhid_, O = nout_;
     double* net = net_.data();
     setBias(bias_ ? p : nullptr, H + O, net);
@@ -265,44 +286,41 @@ void Evonet::updateFullyRecurrent(const double* p, double* a) {
     activate(actOut_, net + H, a + nin_ + H, O);
 }
 
-void Evonet::updateLstm(const double* p, double* a, double* cell) {
+EVO_INLINE void Evonet::updateLstm(const double* p, double* a, double* cell) {
     const int I = nin_, H = nhid_, O = nout_, Z = I + H;
-    // Gate net inputs, gate-major (forget[H], input[H], output[H], candidate[H]) so the
-    // element-wise part below runs over unit-stride arrays.
-    double* gf = net_.data();
-    double* gi = gf + H;
-    double* go = gi + H;
-    double* gc = go + H;
-    const double* w = p + blocks_[0].offset;  // per unit: forget, input, output, candidate rows
+    // Scratch: the gates of every unit, four per unit and padded with zeros to a multiple
+    // of four units, then the new hiddens (same padding). `cell` is padded likewise.
+    double* gates = net_.data();
+    double* hnew = gates + 4 * lstmPaddedUnits();
+    // Gate net inputs first (they read the previous hiddens in a[I .. I+H)): a unit's
+    // rows forget, input, output, candidate are consecutive in the genotype, so one dot4
+    // gives the unit's vector of four.
+    const double* w = p + blocks_[0].offset;
     for (int j = 0; j < H; ++j) {
-        double g[4];
-        dot4(w + static_cast<long>(4 * j) * Z, a, Z, g);  // a[0 .. Z): inputs, previous hiddens
-        gf[j] = g[0];
-        gi[j] = g[1];
-        go[j] = g[2];
-        gc[j] = g[3];
+        const double* wj = w + static_cast<long>(4 * j) * Z;
+        store4(gates + 4 * j, dot4(wj, wj + Z, wj + 2 * Z, wj + 3 * Z, a, Z));
     }
-    // c = c' f + tanh(cand) i;  h = tanh(c) o; two units at a time
-    double* h = a + I;
-    int j = 0;
-    for (; j + 2 <= H; j += 2) {
-        const v2d c = load2(cell + j) * logistic(load2(gf + j) + 1.0)
-                      + tanhRef(load2(gc + j)) * logistic(load2(gi + j));
-        store2(cell + j, c);
-        store2(h + j, tanhRef(c) * logistic(load2(go + j)));
+    // logistic(f + 1), logistic(i), logistic(o), tanh(cand); a loop of its own, whose
+    // iterations are independent so the exp chains overlap
+    for (int j = 0; j < H; ++j) store4(gates + 4 * j, lstmGates(load4(gates + 4 * j)));
+    // c = c' f + tanh(cand) i;  h = tanh(c) o, four units at a time: a 4 x 4 transpose
+    // turns four units' gate vectors into one vector per gate. Padding units stay 0.
+    for (int j = 0; j < H; j += 4) {
+        const v4d u0 = load4(gates + 4 * j), u1 = load4(gates + 4 * j + 4);
+        const v4d u2 = load4(gates + 4 * j + 8), u3 = load4(gates + 4 * j + 12);
+        const v4d t0 = EVO_SHUFFLE(u0, u1, 0, 4, 2, 6), t1 = EVO_SHUFFLE(u0, u1, 1, 5, 3, 7);
+        const v4d t2 = EVO_SHUFFLE(u2, u3, 0, 4, 2, 6), t3 = EVO_SHUFFLE(u2, u3, 1, 5, 3, 7);
+        const v4d f = EVO_SHUFFLE(t0, t2, 0, 1, 4, 5), in = EVO_SHUFFLE(t1, t3, 0, 1, 4, 5);
+        const v4d o = EVO_SHUFFLE(t0, t2, 2, 3, 6, 7), cand = EVO_SHUFFLE(t1, t3, 2, 3, 6, 7);
+        const v4d c = load4(cell + j) * f + cand * in;
+        store4(cell + j, c);
+        store4(hnew + j, tanhRef(c) * o);
     }
-    if (j < H) {
-        const double c = cell[j] * logistic(gf[j] + 1.0) + tanhRef(gc[j]) * logistic(gi[j]);
-        cell[j] = c;
-        h[j] = tanhRef(c) * logistic(go[j]);
-    }
-    double* net = net_.data();
-    setBias(bias_ ? p + H : nullptr, O, net);
-    matvecAdd(p + blocks_[1].offset, h, O, H, net);
-    activate(actOut_, net, a + I + H, O);
+    for (int j = 0; j < H; ++j) a[I + j] = hnew[j];
+    denseLayer(p + blocks_[1].offset, bias_ ? p + H : nullptr, hnew, O, H, actOut_, a + I + H);
 }
 
-void Evonet::writeActions(const double* p, const double* a, float* y) {
+EVO_INLINE void Evonet::writeActions(const double* p, const double* a, float* y) {
     const double* o = a + nin_ + nhid_;
     for (int k = 0; k < nact_; ++k) {
         double v;
@@ -321,9 +339,7 @@ void Evonet::writeActions(const double* p, const double* a, float* y) {
     }
 }
 
-void Evonet::updateNet() {
-    if (!genotype_ || !input_ || !output_)
-        throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
+EVO_INLINE void Evonet::updateAll() {
     for (int n = 0; n < nnets_; ++n) {
         const double* p = genotype_ + (hetero_ ? static_cast<long>(n) * nsingle_ : 0);
         float* x = input_ + static_cast<long>(n) * nin_;
@@ -333,10 +349,25 @@ void Evonet::updateNet() {
         case Arch::FeedForward: updateFeedForward(p, a); break;
         case Arch::Recurrent: updateRecurrent(p, a); break;
         case Arch::FullyRecurrent: updateFullyRecurrent(p, a); break;
-        case Arch::Lstm: updateLstm(p, a, cell_.data() + static_cast<long>(n) * nhid_); break;
+        case Arch::Lstm: updateLstm(p, a, cell_.data() + static_cast<long>(n) * lstmPaddedUnits()); break;
         }
         writeActions(p, a, output_ + static_cast<long>(n) * nact_);
     }
+}
+
+void Evonet::updateAllPortable() { updateAll(); }
+
+#if EVONET_HAVE_AVX2_BUILD
+__attribute__((target("avx2"))) void Evonet::updateAllAvx2() { updateAll(); }
+#else
+void Evonet::updateAllAvx2() { updateAll(); }
+#endif
+
+void Evonet::updateNet() {
+    if (!genotype_ || !input_ || !output_)
+        throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
+    if (useAvx2_) updateAllAvx2();
+    else updateAllPortable();
 }
 
 void Evonet::normphase(int phase) { normphase_ = phase == 1 ? 1 : 0; }

@@ -87,7 +87,7 @@ private:
     double* act_ = nullptr;          // registered neuronact buffer, or ownAct_ until one is given
     double* normvec_ = nullptr;
     std::vector<double> ownAct_;
-    std::vector<double> cell_;       // LSTM cell states, nhid per network
+    std::vector<double> cell_;       // LSTM cell states, nhid per network padded to 4
     std::vector<double> net_;        // scratch net inputs of one network
 
     // observation normalisation (shared by all networks)
@@ -97,6 +97,14 @@ private:
 
     std::mt19937_64 rng_;
     std::normal_distribution<double> gauss_;
+
+    // The step is compiled twice from the same source (evonet.cpp): a portable build and,
+    // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
+    bool useAvx2_ = false;
+    void updateAll();
+    int lstmPaddedUnits() const { return (nhid_ + 3) / 4 * 4; }
+    void updateAllPortable();
+    void updateAllAvx2();
 
     void buildLayout();
     void prepareInputs(float* x, double* a);

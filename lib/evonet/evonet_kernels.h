@@ -1,139 +1,196 @@
-// Numerical kernels of the network step: dot products, exp and the activation functions
-// over whole arrays. Everything is branch-free and inlined so gcc can vectorise the loops
-// without -ffast-math; the summation and rounding order is fixed, so results are
-// deterministic on every machine with IEEE doubles.
+// Numerical kernels of the network step: dot products, exp and the activation functions.
+//
+// They are written on groups of four doubles (GCC/Clang vector extensions) and are always
+// inlined, so the same source compiles to SSE2 pairs on any x86-64 and to 256-bit AVX
+// registers inside the functions evonet.cpp builds for AVX2 machines. Each lane does the
+// same IEEE operations in the same order whatever the register width, there is no
+// -ffast-math and no FMA contraction (-ffp-contract=off), so both builds give the same
+// numbers to the last bit.
 #pragma once
 #include <cstdint>
 #include <cstring>
+
+#if defined(__GNUC__)
+#define EVO_INLINE __attribute__((always_inline)) inline
+#pragma GCC diagnostic ignored "-Wpsabi"  // v4d never crosses a call: everything is inlined
+#else
+#define EVO_INLINE inline
+#endif
 
 namespace evo {
 namespace kernels {
 
 enum Activation { kCopy = 0, kLogistic = 1, kTanh = 2, kLinear = 3, kBinary = 4 };
 
-// Pairs of doubles (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM).
-typedef double v2d __attribute__((vector_size(16)));
-typedef int64_t v2i __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef int64_t v4i __attribute__((vector_size(32)));
 
-inline v2d load2(const double* p) { v2d v; std::memcpy(&v, p, sizeof v); return v; }
-inline v2d load1(const double* p) { v2d v = {p[0], 0.0}; return v; }
-inline void store2(double* p, v2d v) { std::memcpy(p, &v, sizeof v); }
-inline v2d splat(double a) { v2d v = {a, a}; return v; }
-inline v2d select(v2i mask, v2d a, v2d b) { return (v2d)(((v2i)a & mask) | ((v2i)b & ~mask)); }
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+#define EVO_SHUFFLE(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
+#else
+#define EVO_SHUFFLE(a, b, i, j, k, l) __builtin_shuffle(a, b, (v4i){i, j, k, l})
+#endif
 
-// Dot product with a fixed order: even and odd indices summed separately, added, then
-// the last element of an odd length. Every row of every block uses this same order.
-inline double dot(const double* w, const double* x, int n) {
-    v2d acc = splat(0.0);
-    int i = 0;
-    for (; i + 2 <= n; i += 2) acc += load2(w + i) * load2(x + i);
-    double s = acc[0] + acc[1];
-    if (i < n) s += w[i] * x[i];
-    return s;
+EVO_INLINE v4d load4(const double* p) { v4d v; std::memcpy(&v, p, sizeof v); return v; }
+EVO_INLINE void store4(double* p, v4d v) { std::memcpy(p, &v, sizeof v); }
+EVO_INLINE v4d splat(double a) { v4d v = {a, a, a, a}; return v; }
+EVO_INLINE v4d select(v4i mask, v4d a, v4d b) { return mask ? a : b; }  // lane-wise, a blend
+// The first n < 4 elements (the others 0), and the matching partial store.
+EVO_INLINE v4d loadPart(const double* p, int n) {
+    v4d v = splat(0.0);
+    for (int i = 0; i < n; ++i) v[i] = p[i];
+    return v;
+}
+EVO_INLINE void storePart(double* p, v4d v, int n) {
+    for (int i = 0; i < n; ++i) p[i] = v[i];
 }
 
-// Four consecutive rows of W (row-major, `cols` wide) dotted with x, sharing the loads
-// of x; each row is summed exactly as dot() does.
-inline void dot4(const double* w, const double* x, int cols, double out[4]) {
-    const double* w0 = w;
-    const double* w1 = w0 + cols;
-    const double* w2 = w1 + cols;
-    const double* w3 = w2 + cols;
-    v2d a0 = splat(0.0), a1 = a0, a2 = a0, a3 = a0;
+// Lane k of the result is the sum of the four lanes of a_k: (a0 + a1) + (a2 + a3).
+EVO_INLINE v4d reduce4(v4d a0, v4d a1, v4d a2, v4d a3) {
+    const v4d s01 = EVO_SHUFFLE(a0, a1, 0, 4, 2, 6) + EVO_SHUFFLE(a0, a1, 1, 5, 3, 7);
+    const v4d s23 = EVO_SHUFFLE(a2, a3, 0, 4, 2, 6) + EVO_SHUFFLE(a2, a3, 1, 5, 3, 7);
+    return EVO_SHUFFLE(s01, s23, 0, 1, 4, 5) + EVO_SHUFFLE(s01, s23, 2, 3, 6, 7);
+}
+
+// Four dot products of length n sharing x: lane k = w_k . x. Every row is summed the
+// same way: four lanes accumulate the elements by index mod 4 over the whole groups of
+// four, are reduced as in reduce4, then the last n % 4 products are added in order.
+EVO_INLINE v4d dot4(const double* w0, const double* w1, const double* w2, const double* w3,
+                    const double* x, int n) {
+    v4d a0 = splat(0.0), a1 = a0, a2 = a0, a3 = a0;
     int s = 0;
-    for (; s + 2 <= cols; s += 2) {
-        const v2d xv = load2(x + s);
-        a0 += load2(w0 + s) * xv;
-        a1 += load2(w1 + s) * xv;
-        a2 += load2(w2 + s) * xv;
-        a3 += load2(w3 + s) * xv;
+    for (; s + 4 <= n; s += 4) {
+        const v4d xv = load4(x + s);
+        a0 += load4(w0 + s) * xv;
+        a1 += load4(w1 + s) * xv;
+        a2 += load4(w2 + s) * xv;
+        a3 += load4(w3 + s) * xv;
     }
-    out[0] = a0[0] + a0[1];
-    out[1] = a1[0] + a1[1];
-    out[2] = a2[0] + a2[1];
-    out[3] = a3[0] + a3[1];
-    if (s < cols) {
-        out[0] += w0[s] * x[s];
-        out[1] += w1[s] * x[s];
-        out[2] += w2[s] * x[s];
-        out[3] += w3[s] * x[s];
+    v4d r = reduce4(a0, a1, a2, a3);
+    for (; s < n; ++s) {
+        const v4d wv = {w0[s], w1[s], w2[s], w3[s]};
+        r += wv * splat(x[s]);
+    }
+    return r;
+}
+
+// net[r] += W[r, :] . x for r < rows (W row-major, rows x cols). A last group of fewer
+// than four rows repeats its first row in the unused lanes, so all rows share dot4's order.
+EVO_INLINE void matvecAdd(const double* w, const double* x, int rows, int cols, double* net) {
+    for (int r = 0; r < rows; r += 4) {
+        const int m = rows - r < 4 ? rows - r : 4;
+        const double* w0 = w + static_cast<long>(r) * cols;
+        const double* w1 = m > 1 ? w0 + cols : w0;
+        const double* w2 = m > 2 ? w1 + cols : w0;
+        const double* w3 = m > 3 ? w2 + cols : w0;
+        const v4d d = dot4(w0, w1, w2, w3, x, cols);
+        if (m == 4) store4(net + r, load4(net + r) + d);
+        else storePart(net + r, loadPart(net + r, m) + d, m);
     }
 }
 
-// net[r] += W[r, :] . x for r < rows (W row-major, rows x cols).
-inline void matvecAdd(const double* w, const double* x, int rows, int cols, double* net) {
-    int r = 0;
-    for (; r + 4 <= rows; r += 4) {
-        double t[4];
-        dot4(w + static_cast<long>(r) * cols, x, cols, t);
-        net[r] += t[0];
-        net[r + 1] += t[1];
-        net[r + 2] += t[2];
-        net[r + 3] += t[3];
-    }
-    for (; r < rows; ++r) net[r] += dot(w + static_cast<long>(r) * cols, x, cols);
-}
-
-// exp(x) of both lanes: x = k ln2 + r with |r| <= ln2/2 (Cody-Waite split of ln2; k by
-// the 1.5*2^52 rounding trick), exp(r) by the degree-12 Taylor polynomial evaluated in
+// exp(x) per lane: x = k ln2 + r with |r| <= ln2/2 (Cody-Waite split of ln2; k by the
+// 1.5*2^52 rounding trick), exp(r) by the degree-12 Taylor polynomial evaluated in
 // Estrin's scheme (truncation error below 3e-16 relative), times 2^k built in the
 // exponent bits. Arguments are clamped to [-708, 708], where the result is still a
 // normal double; beyond, logistic and tanh give the same values to far below 1e-300.
-inline v2d expClamped(v2d x) {
-    const v2d lo = splat(-708.0), hi = splat(708.0);
+EVO_INLINE v4d expClamped(v4d x) {
+    const v4d lo = splat(-708.0), hi = splat(708.0);
     const double kShift = 6755399441055744.0;          // 1.5 * 2^52
-    x = select((v2i)(x < lo), lo, x);
-    x = select((v2i)(x > hi), hi, x);
-    const v2d kd = x * 1.4426950408889634 + kShift;    // k sits in the low mantissa bits
-    const v2d k = kd - kShift;
-    const v2d r = (x - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
-    const v2d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    const v2d q0 = 1.0 + r, q1 = 0.5 + r * (1.0 / 6.0);
-    const v2d q2 = (1.0 / 24.0) + r * (1.0 / 120.0), q3 = (1.0 / 720.0) + r * (1.0 / 5040.0);
-    const v2d q4 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
-    const v2d q5 = (1.0 / 3628800.0) + r * (1.0 / 39916800.0);
-    const v2d s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
-    const v2d t0 = s0 + s1 * r4, t1 = s2 + r4 * (1.0 / 479001600.0);
-    v2i bits = (v2i)kd;
+    x = x < lo ? lo : x;
+    x = x > hi ? hi : x;
+    const v4d kd = x * 1.4426950408889634 + kShift;    // k sits in the low mantissa bits
+    const v4d k = kd - kShift;
+    const v4d r = (x - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
+    const v4d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    const v4d q0 = 1.0 + r, q1 = 0.5 + r * (1.0 / 6.0);
+    const v4d q2 = (1.0 / 24.0) + r * (1.0 / 120.0), q3 = (1.0 / 720.0) + r * (1.0 / 5040.0);
+    const v4d q4 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
+    const v4d q5 = (1.0 / 3628800.0) + r * (1.0 / 39916800.0);
+    const v4d s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
+    const v4d t0 = s0 + s1 * r4, t1 = s2 + r4 * (1.0 / 479001600.0);
+    v4i bits = (v4i)kd;
     bits = (bits << 52) + (int64_t(1023) << 52);        // (k + 1023) << 52 = 2^k
-    return (t0 + t1 * r8) * (v2d)bits;
+    return (t0 + t1 * r8) * (v4d)bits;
 }
 
-inline v2d logistic(v2d a) { return 1.0 / (1.0 + expClamped(-a)); }
+EVO_INLINE v4d logistic(v4d a) { return 1.0 / (1.0 + expClamped(-a)); }
 
 // tanh written as in the original, (1 - e^-2a) / (1 + e^-2a), exactly +-1 beyond |a| > 10.
-inline v2d tanhRef(v2d a) {
-    const v2d e = expClamped(-2.0 * a);
-    v2d t = (1.0 - e) / (1.0 + e);
-    t = select((v2i)(a > 10.0), splat(1.0), t);
-    return select((v2i)(a < -10.0), splat(-1.0), t);
+EVO_INLINE v4d tanhRef(v4d a) {
+    const v4d e = expClamped(-2.0 * a);
+    v4d t = (1.0 - e) / (1.0 + e);
+    t = select((v4i)(a > 10.0), splat(1.0), t);
+    return select((v4i)(a < -10.0), splat(-1.0), t);
+}
+
+// The four gates of one LSTM unit, [forget, input, output, candidate] net inputs, to
+// [logistic(f + 1), logistic(i), logistic(o), tanh(c)] with one exp and one division:
+// the lanes compute exactly what logistic() and tanhRef() compute.
+EVO_INLINE v4d lstmGates(v4d g) {
+    const v4d shift = {1.0, 0.0, 0.0, 0.0};
+    const v4d scale = {-1.0, -1.0, -1.0, -2.0};
+    const v4i isTanh = {0, 0, 0, -1};
+    const v4d a = g + shift;
+    const v4d e = expClamped(a * scale);
+    v4d t = select(isTanh, 1.0 - e, splat(1.0)) / (1.0 + e);
+    t = select(isTanh & (v4i)(a > 10.0), splat(1.0), t);
+    return select(isTanh & (v4i)(a < -10.0), splat(-1.0), t);
 }
 
 inline double logistic(double a) { return logistic(splat(a))[0]; }
 inline double tanhRef(double a) { return tanhRef(splat(a))[0]; }
 
-// out[i] = f(in[i]) for i < n, two at a time; an odd last element goes alone.
+// out[i] = f(in[i]) for i < n, four at a time; a last partial group is padded with 0.
 template <class F>
-inline void mapPairs(const double* in, double* out, int n, F f) {
+EVO_INLINE void mapQuads(const double* in, double* out, int n, F f) {
     int i = 0;
-    for (; i + 2 <= n; i += 2) store2(out + i, f(load2(in + i)));
-    if (i < n) out[i] = f(load1(in + i))[0];
+    for (; i + 4 <= n; i += 4) store4(out + i, f(load4(in + i)));
+    if (i < n) storePart(out + i, f(loadPart(in + i, n - i)), n - i);
 }
 
 // out[r] = f(net[r]) for r < n; out may equal net.
-inline void activate(int code, const double* net, double* out, int n) {
+EVO_INLINE void activate(int code, const double* net, double* out, int n) {
     switch (code) {
     case kLogistic:
-        mapPairs(net, out, n, [](v2d a) { return logistic(a); });
+        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) { return logistic(a); });
         break;
     case kTanh:
-        mapPairs(net, out, n, [](v2d a) { return tanhRef(a); });
+        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) { return tanhRef(a); });
         break;
     case kBinary:
-        mapPairs(net, out, n, [](v2d a) { return select((v2i)(a >= 0.5), splat(1.0), splat(-1.0)); });
+        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) {
+            return select((v4i)(a >= 0.5), splat(1.0), splat(-1.0));
+        });
         break;
     default:  // copy, linear
         if (out != net) std::memmove(out, net, sizeof(double) * n);
+    }
+}
+
+EVO_INLINE v4d activation(int code, v4d a) {
+    switch (code) {
+    case kLogistic: return logistic(a);
+    case kTanh: return tanhRef(a);
+    case kBinary: return select((v4i)(a >= 0.5), splat(1.0), splat(-1.0));
+    default: return a;  // copy, linear
+    }
+}
+
+// y[r] = f(bias[r] + W[r, :] . x) for r < rows (bias may be null: 0); the same numbers
+// as net = bias, matvecAdd, activate. y must not overlap x.
+EVO_INLINE void denseLayer(const double* w, const double* bias, const double* x, int rows,
+                           int cols, int code, double* y) {
+    for (int r = 0; r < rows; r += 4) {
+        const int m = rows - r < 4 ? rows - r : 4;
+        const double* w0 = w + static_cast<long>(r) * cols;
+        const double* w1 = m > 1 ? w0 + cols : w0;
+        const double* w2 = m > 2 ? w1 + cols : w0;
+        const double* w3 = m > 3 ? w2 + cols : w0;
+        const v4d b = !bias ? splat(0.0) : m == 4 ? load4(bias + r) : loadPart(bias + r, m);
+        const v4d v = activation(code, b + dot4(w0, w1, w2, w3, x, cols));
+        if (m == 4) store4(y + r, v);
+        else storePart(y + r, v, m);
     }
 }
 
