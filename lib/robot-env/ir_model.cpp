@@ -51,9 +51,11 @@ struct Derived {
     ClassCurves curves[3];
     double cos_phi[8], sin_phi[8];
     double cos_aperture[3];
+    double reach[3];  // max_range per class
     explicit Derived(const IrRobotConstants& c)
         : curves{ClassCurves(c.object[0]), ClassCurves(c.object[1]), ClassCurves(c.object[2])} {
         for (int k = 0; k < 3; ++k) cos_aperture[k] = std::cos(c.object[k].aperture);
+        for (int k = 0; k < 3; ++k) reach[k] = max_range(c, static_cast<IrClass>(k));
         for (int s = 0; s < 8; ++s) {
             cos_phi[s] = std::cos(c.sensor_angle[s]);
             sin_phi[s] = std::sin(c.sensor_angle[s]);
@@ -83,8 +85,8 @@ inline double response(const IrClassConstants& k, const ClassCurves& f, double r
 void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
                      double obj_radius, double gap, double bearing, double out[8]) {
     const IrClassConstants& k = c.object[cls];
-    if (gap >= max_range(c, cls)) return;  // the sensed gap is never shorter than the body gap
     const Derived& d = derived(c);
+    if (gap >= d.reach[cls]) return;  // the sensed gap is never shorter than the body gap
     const ClassCurves& f = d.curves[cls];
     const double rs = k.mount * body_radius;
     const double cb = std::cos(bearing), sb = std::sin(bearing);
@@ -118,12 +120,16 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;
-    const double reach[3] = {max_range(c, kIrWall), max_range(c, kIrCylinder),
-                             max_range(c, kIrSmallCylinder)};
+    const double* reach = derived(c).reach;
     for (const Object& o : world.objects) {
         double dx, dy, gap, radius = 0.0;
         IrClass cls;
         if (o.shape == Shape::Wall) {
+            // a wall whose bounding box is beyond reach needs no closest point
+            const double m = (reach[kIrWall] + me.radius) * (1.0 + 1e-9) + 1e-9;
+            if (me.x < std::min(o.x, o.x2) - m || me.x > std::max(o.x, o.x2) + m ||
+                me.y < std::min(o.y, o.y2) - m || me.y > std::max(o.y, o.y2) + m)
+                continue;
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
             dx = p.x - me.x;
             dy = p.y - me.y;

@@ -27,11 +27,20 @@ void Robot::place(double x_, double y_, double theta_) {
     theta = wrap_angle_2pi(theta_);
 }
 
+// Both wraps first try the one-period cases without fmod: fmod of a value less than
+// two periods away is exact (Sterbenz), so the plain subtraction/addition below gives
+// the same bits as the general fmod path, which handles everything else.
 double wrap_angle_2pi(double a) {
     const double two_pi = 2.0 * kPi;
     if (a >= 0.0 && a < two_pi) return a;
-    a = std::fmod(a, two_pi);
-    if (a < 0.0) a += two_pi;
+    if (a >= two_pi && a < 2.0 * two_pi) {
+        a -= two_pi;                   // = fmod(a, 2pi)
+    } else if (a < 0.0 && a > -two_pi) {
+        a += two_pi;                   // fmod(a, 2pi) = a, then + 2pi
+    } else {
+        a = std::fmod(a, two_pi);
+        if (a < 0.0) a += two_pi;
+    }
     if (a >= two_pi) a -= two_pi;  // fmod of a tiny negative value can round up to 2pi
     return a;
 }
@@ -39,8 +48,13 @@ double wrap_angle_2pi(double a) {
 double wrap_angle_pi(double a) {
     const double two_pi = 2.0 * kPi;
     if (a >= -kPi && a < kPi) return a;
-    a = std::fmod(a + kPi, two_pi);
-    if (a < 0.0) a += two_pi;
+    a += kPi;
+    if (a >= two_pi && a < 2.0 * two_pi) a -= two_pi;  // = fmod(a, 2pi)
+    else if (a < 0.0 && a > -two_pi) a += two_pi;     // fmod(a, 2pi) = a < 0, then + 2pi
+    else {
+        a = std::fmod(a, two_pi);
+        if (a < 0.0) a += two_pi;
+    }
     return a - kPi;
 }
 
@@ -77,12 +91,30 @@ void arc_move(Robot& r, WheelSteps w) {
     r.theta = wrap_angle_2pi(theta_new);
 }
 
+namespace {
+// True when (x, y) lies more than `margin` (plus a rounding allowance) outside the
+// bounding box of a wall's segment, or away from a cylinder's centre along x or y: then
+// the exact distance tests cannot succeed, and their division and sqrt are skipped.
+inline bool far_from_box(double x, double y, const Object& o, double margin) {
+    const double m = margin * (1.0 + 1e-9) + 1e-9;
+    double x0 = o.x, x1 = o.x, y0 = o.y, y1 = o.y;
+    if (o.shape == Shape::Wall) {
+        if (o.x2 < x0) x0 = o.x2; else x1 = o.x2;
+        if (o.y2 < y0) y0 = o.y2; else y1 = o.y2;
+    }
+    return x < x0 - m || x > x1 + m || y < y0 - m || y > y1 + m;
+}
+}  // namespace
+
 int collision(const World& world, const std::vector<Robot>& robots, int index) {
     const Robot& me = robots[index];
     int hit = 0;
     const int nobj = static_cast<int>(world.objects.size());
     for (int i = 0; i < nobj; ++i) {
         const Object& o = world.objects[i];
+        if (o.shape == Shape::Wall ? far_from_box(me.x, me.y, o, me.radius)
+                                    : far_from_box(me.x, me.y, o, me.radius + o.radius))
+            continue;  // too far to touch
         double dist;
         if (o.shape == Shape::Wall) {
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
