@@ -1,0 +1,66 @@
+"""SSS, the hill climber and CMA-ES solve CartPole from fixed seeds within small budgets."""
+import os
+import re
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, run_es
+
+CARTPOLE = os.path.join(ROOT, "xcartpole")
+
+
+def ini_with_budget(tmp_path, name, budget):
+    text = open(os.path.join(CARTPOLE, name)).read()
+    text = re.sub(r"(?m)^maxmsteps = .*$", f"maxmsteps = {budget}", text)
+    (tmp_path / name).write_text(text)
+    return name
+
+
+@pytest.mark.parametrize("ini, algo, budget", [
+    ("cartpole-sss.ini", None, 0.04),
+    ("cartpole-hc.ini", None, 0.04),
+    ("cartpole-sss.ini", "CMAES", 0.06),     # -a overrides the .ini's algo
+])
+def test_solves_cartpole(tmp_path, ini, algo, budget):
+    args = ["-f", ini_with_budget(tmp_path, ini, budget), "-s", "2", "-w", "1"] + (["-a", algo] if algo else [])
+    result = run_es(args, str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    fit = open(tmp_path / "S2.fit").read()
+    assert float(re.search(r"bestgfit (\S+)", fit).group(1)) == 500.0
+    stats = np.load(tmp_path / "statS2.npy").reshape(-1, 6)
+    assert np.all(stats[:, 3] <= stats[:, 1] + 1e-9)      # a generation's best <= the best so far
+    header = {"cartpole-sss.ini": "SSS: seed 2", "cartpole-hc.ini": "ssshc: seed 2"}.get(ini)
+    if algo:
+        header = "CMAES: seed 2"
+    assert header in result.stdout
+
+
+def test_sss_odd_population_is_refused(tmp_path):
+    text = open(os.path.join(CARTPOLE, "cartpole-sss.ini")).read().replace("sampleSize = 10", "sampleSize = 7")
+    (tmp_path / "odd.ini").write_text(text)
+    result = run_es(["-f", "odd.ini", "-s", "1", "-w", "1"], str(tmp_path))
+    assert result.returncode == 2 and "even population" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_sss_generation_best_is_the_real_maximum(tmp_path):
+    import types
+    from fake_policy import QuadraticPolicy
+    from sss import SSS
+    adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=6, noisestddev=0.1, sameenvcond=0,
+                                  saveeach=60.0)
+    policy = QuadraticPolicy(3, ntrials=1, nttrials=4)
+    algo = SSS(policy, types.SimpleNamespace(adapt=adapt, path="t.ini"), seed=3, outdir=str(tmp_path))
+    algo.start()
+    algo.population += np.random.default_rng(0).standard_normal(algo.population.shape)
+    before = algo.population.copy()
+    algo.generation_count = 1
+    row, _ = algo.generation()
+    fitness = [policy.fitness(x) for x in before]
+    order = np.argsort(-np.array(fitness), kind="stable")
+    assert row[3] == pytest.approx(max(fitness))
+    assert policy.seeds[6][1] == 4                       # post-evaluation uses nttrials episodes
+    for i in range(3):                                   # better half kept, worse half replaced
+        assert np.array_equal(algo.population[order[i]], before[order[i]])
+        assert not np.array_equal(algo.population[order[3 + i]], before[order[3 + i]])
