@@ -23,7 +23,7 @@ import sys
 sys.dont_write_bytecode = True   # keep the bin/ folder clean for students reading it
 
 import config as configuration  # noqa: E402
-from errors import UsageError  # noqa: E402
+from errors import UsageError, run_script  # noqa: E402
 
 ALGORITHMS = {           # name -> (module, class)
     "Salimans": ("salimans", "Salimans"),
@@ -124,11 +124,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except UsageError as err:
-        print(f"es.py: error: {err}", file=sys.stderr)
-        sys.exit(2)
-    except KeyboardInterrupt:
-        print("es.py: interrupted (the last checkpoint is kept; run again to resume)", file=sys.stderr)
-        sys.exit(130)
+    run_script(main, "es.py", on_interrupt="interrupted (the last checkpoint is kept; run again to resume)")

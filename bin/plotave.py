@@ -6,9 +6,10 @@ and writes the values, one per line, to <folder name>.st (for statistical tests)
 """
 import glob
 import os
-import sys
 
 import numpy as np
+
+from errors import run_script
 
 
 def bestgfit(path):
@@ -30,8 +31,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except (OSError, ValueError, IndexError) as err:
-        print(f"plotave.py: error: {err}", file=sys.stderr)
-        sys.exit(2)
+    run_script(lambda argv: main(), "plotave.py", catch=(OSError, ValueError, IndexError))

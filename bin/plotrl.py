@@ -17,6 +17,7 @@ import sys
 
 sys.dont_write_bytecode = True
 
+from errors import run_script  # noqa: E402
 from plotting import pyplot, show_or_save  # noqa: E402
 
 STEPS = "time/total_timesteps"
@@ -72,8 +73,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (OSError, ValueError) as err:
-        print(f"plotrl.py: error: {err}", file=sys.stderr)
-        sys.exit(2)
+    run_script(main, "plotrl.py", catch=(OSError, ValueError))

@@ -12,6 +12,7 @@ import sys
 
 import numpy as np
 
+from errors import run_script
 from plotting import pyplot, show_or_save
 
 COLUMNS = 6   # steps, bestfit, bestgfit, average, centroid, best sample
@@ -54,8 +55,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except (OSError, ValueError) as err:
-        print(f"plotstat.py: error: {err}", file=sys.stderr)
-        sys.exit(2)
+    run_script(main, "plotstat.py", catch=(OSError, ValueError))

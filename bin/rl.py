@@ -43,7 +43,7 @@ sys.dont_write_bytecode = True   # keep the bin/ folder clean for students readi
 import display  # noqa: E402
 import seeding  # noqa: E402
 from envnames import ER_TASKS, resolve_gym_id  # noqa: E402
-from errors import UsageError  # noqa: E402
+from errors import UsageError, run_script  # noqa: E402
 
 PPO_NAMES = ("ppo2", "ppo")
 # algorithms of the guide's baselines command line that are not provided here
@@ -301,11 +301,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except UsageError as err:
-        print(f"rl.py: error: {err}", file=sys.stderr)
-        sys.exit(2)
-    except KeyboardInterrupt:
-        print("rl.py: interrupted", file=sys.stderr)
-        sys.exit(130)
+    run_script(main, "rl.py")

@@ -31,7 +31,7 @@ sys.path.insert(0, BIN)
 import config as configuration  # noqa: E402
 import plotrl  # noqa: E402
 import plotstat  # noqa: E402
-from errors import UsageError  # noqa: E402
+from errors import run_script  # noqa: E402
 from plotting import pyplot, show_or_save  # noqa: E402
 
 TINY_MSTEPS = 0.004
@@ -135,8 +135,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except UsageError as err:
-        print(f"ex7: error: {err}", file=sys.stderr)
-        sys.exit(2)
+    run_script(main, "ex7")
