@@ -17,6 +17,7 @@ import numpy as np
 
 import coevo2
 import display
+import files
 import evaluation
 import problems
 import replay
@@ -49,13 +50,8 @@ def parse_command(text):
 # --- files -------------------------------------------------------------------------
 def load_population(path, n):
     """A population file: predators then prey, one row of n parameters each."""
-    if not os.path.isfile(path):
-        raise UsageError(f"the population file {path} does not exist")
-    try:
-        genomes = np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as err:
-        raise UsageError(f"{path} is not a population file saved by coevo2 ({err})") from None
-    if genomes.dtype.kind != "f" or genomes.ndim != 2 or genomes.shape[0] % 2 or \
+    genomes = files.load_floats(path, "population file")
+    if genomes.ndim != 2 or genomes.shape[0] % 2 or \
             genomes.shape[0] < 2 or genomes.shape[1] != n:
         raise UsageError(f"{path}: expected a population of shape (2 x popsize, {n}) (predators, "
                          f"then prey), got {genomes.dtype} of shape {genomes.shape}")
@@ -80,14 +76,9 @@ def load_snapshot(folder, seed, g, n):
     """(genomes, F) of generation g; F's top-left popsize x popsize block is the residents'."""
     genomes = load_population(snapshot_path(folder, seed, g), n)
     path = os.path.join(folder, f"S{seed}FitG{g}.npy")
-    if not os.path.isfile(path):
-        raise UsageError(f"the fitness matrix {path} of generation {g} does not exist")
-    try:
-        F = np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as err:
-        raise UsageError(f"{path} is not a fitness matrix saved by coevo2 ({err})") from None
+    F = files.load_floats(path, f"fitness matrix of generation {g}")
     popsize = len(genomes) // 2
-    if F.dtype.kind != "f" or F.ndim != 2 or F.shape[0] != F.shape[1] or F.shape[0] < popsize:
+    if F.ndim != 2 or F.shape[0] != F.shape[1] or F.shape[0] < popsize:
         raise UsageError(f"{path}: expected a square fitness matrix of at least {popsize} x "
                          f"{popsize}, got {F.dtype} of shape {F.shape}")
     return genomes, F[:popsize, :popsize]

@@ -9,6 +9,8 @@ import tempfile
 
 import numpy as np
 
+from errors import UsageError
+
 
 def _atomic_write_bytes(path, data):
     folder = os.path.dirname(os.path.abspath(path))
@@ -37,3 +39,16 @@ def save_npz(path, **arrays):
 
 def save_text(path, text):
     _atomic_write_bytes(path, text.encode())
+
+
+def load_floats(path, what):
+    """A float array saved with numpy, or a one-line UsageError naming `what` was expected."""
+    if not os.path.isfile(path):
+        raise UsageError(f"the {what} {path} does not exist")
+    try:
+        values = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as err:
+        raise UsageError(f"{path} is not a {what} ({err})") from None
+    if values.dtype.kind != "f":
+        raise UsageError(f"{path} is not a {what}: it holds {values.dtype} values")
+    return values

@@ -6,23 +6,17 @@ a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherw
 """
 import os
 
-import numpy as np
 
 import display
+import files
 import seeding
 from errors import UsageError
 
 
 def load_genotype_file(path):
-    if not os.path.isfile(path):
-        raise UsageError(f"the policy file {path} does not exist")
-    try:
-        values = np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as err:
-        raise UsageError(f"{path} is not a genotype file saved by es.py ({err})") from None
-    if values.dtype.kind != "f" or values.ndim != 1:
-        raise UsageError(f"{path} is not a genotype file: expected a 1-d float array, "
-                         f"got {values.dtype} of shape {values.shape}")
+    values = files.load_floats(path, "policy file")
+    if values.ndim != 1:
+        raise UsageError(f"{path} is not a policy file: expected a 1-d array, got shape {values.shape}")
     return values
 
 
