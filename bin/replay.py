@@ -6,7 +6,6 @@ a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherw
 """
 import os
 
-
 import display
 import files
 import seeding
