@@ -129,12 +129,13 @@ class Policy:
         steps)` after every episode, when given.
         """
         self.seed_episodes(seed)
-        picks = seeding.generator(seed, seeding.NORMALIZE).random(ntrials)
+        gathering = self.normalize and collect
+        picks = seeding.generator(seed, seeding.NORMALIZE).random(ntrials) if gathering else None
         total_return, total_steps = 0.0, 0
         self.collected_stats = None
         zeros = np.zeros(self.ninputs)
         for trial in range(ntrials):
-            gather = self.normalize and collect and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
+            gather = gathering and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
             if gather:
                 if self.collected_stats is None:
                     self.net.setNormalizationStats(zeros, zeros, 0.0)
