@@ -86,8 +86,9 @@ class Salimans(EvoAlgo):
         fitness = results[:2 * B]
         candidate = np.empty_like(self.theta)
         for i, job in enumerate(jobs[:2 * B]):
-            perturbed(self.theta, sigma, noise[i // 2], job.pair[2], out=candidate)
-            self.consider_best(fitness[i], candidate)
+            if fitness[i] > self.bestfit:     # rebuild the candidate only when it is kept
+                perturbed(self.theta, sigma, noise[i // 2], job.pair[2], out=candidate)
+                self.consider_best(fitness[i], candidate)
         best_index = int(np.argmax(fitness))
         bestsam = fitness[best_index]
         centroidfit = float("nan")
