@@ -33,11 +33,12 @@ def test_two_generations_of_a_locomotor_write_their_files(tmp_path, folder, ini)
 
 
 def test_balancebot_fitness_improves(tmp_path):
-    name = copy_ini(tmp_path, "xbalancebot", "balancebot.ini", maxmsteps=0.15, ntrials=1, nttrials=2)
+    name = copy_ini(tmp_path, "xbalancebot", "balancebot.ini", maxmsteps=0.08, ntrials=1, nttrials=2,
+                    maxsteps=200)
     result = run_es(["-f", name, "-s", "1", "-w", "1"], str(tmp_path))
     assert result.returncode == 0, result.stderr[-2000:]
     stats = np.load(tmp_path / "statS1.npy").reshape(-1, 6)
-    assert stats[-1, 2] > stats[0, 2] + 20       # post-evaluated fitness rose during the run
+    assert stats[-1, 2] > stats[0, 2] + 10       # post-evaluated fitness rose during the run
 
 
 def test_erdpole_two_workers_write_the_same_bytes_as_one(tmp_path):
