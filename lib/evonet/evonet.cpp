@@ -333,8 +333,8 @@ EVO_INLINE void Evonet::writeActions(const double* p, const double* a, float* y)
                 if (bins[j] > bins[best]) best = j;
             v = low_ + static_cast<double>(best) / (nbins_ - 1) * (high_ - low_);
         }
-        if (randAct_ == 1) v += actionNoise_(rng_) * randActR_;
-        else if (randAct_ == 2) v += actionNoise_(rng_) * std::exp(p[offLogstd_ + k]);
+        if (randAct_ == 1) v += gauss_(rng_) * randActR_;
+        else if (randAct_ == 2) v += gauss_(rng_) * std::exp(p[offLogstd_ + k]);
         y[k] = static_cast<float>(v);
     }
 }

@@ -5,7 +5,6 @@
 #include <random>
 #include <string>
 #include <vector>
-#include "action_noise.h"
 
 namespace evo {
 
@@ -97,8 +96,7 @@ private:
     std::vector<double> sum_, sumsq_, mean_, std_;
 
     std::mt19937_64 rng_;
-    std::normal_distribution<double> gauss_;   // initWeights
-    ZigguratNormal actionNoise_;                // writeActions (action_noise.h)
+    std::normal_distribution<double> gauss_;
 
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
