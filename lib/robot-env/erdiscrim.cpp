@@ -1,6 +1,7 @@
 #include "erdiscrim.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "ir_model.h"
 #include "render.h"
@@ -45,11 +46,23 @@ double ErDiscrim::step() {
 }
 
 // IR plus Gaussian noise, clipped to [0, 1] after the noise (the reference clipped first).
+// The clip is done four lanes at a time with blends: written as scalar code GCC turns it
+// into branches, and with the IR mostly 0 the lower bound is hit at random, half the time.
 void ErDiscrim::observe() {
-    double ir[8];
-    infrared(world_, robots_, 0, ir);
-    for (int s = 0; s < 8; ++s)
-        buf_.obs[s] = static_cast<float>(clip(ir[s] + kNoiseStd * rng_.gaussian(), 0.0, 1.0));
+    typedef double v4d __attribute__((vector_size(32)));
+    typedef float v4f __attribute__((vector_size(16)));
+    double noisy[8];
+    infrared(world_, robots_, 0, noisy);
+    for (int s = 0; s < 8; ++s) noisy[s] += kNoiseStd * rng_.gaussian();
+    const v4d zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    for (int s = 0; s < 8; s += 4) {
+        v4d v;
+        std::memcpy(&v, noisy + s, sizeof v);
+        v = v < zero ? zero : v;  // exactly clip(v, 0, 1) = min(max(v, 0), 1)
+        v = one < v ? one : v;
+        const v4f f = __builtin_convertvector(v, v4f);
+        std::memcpy(buf_.obs + s, &f, sizeof f);
+    }
 }
 
 int ErDiscrim::render_records_needed() const {

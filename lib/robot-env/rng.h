@@ -4,6 +4,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 
 namespace robotenv {
@@ -46,16 +47,25 @@ public:
         for (;;) {
             const uint64_t bits = engine_();
             const int i = static_cast<int>(bits & 127);
-            const double sign = (bits & 128) ? -1.0 : 1.0;
+            const uint64_t sign = (bits & 128) << 56;       // bit 7 moved to the sign bit
             const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * zig_.x[i];
-            if (x < zig_.x[i + 1]) return sign * x;          // inside the layer's core
-            if (i == 0) return sign * tail();                // beyond kTail
+            if (x < zig_.x[i + 1]) return with_sign(x, sign);  // inside the layer's core
+            if (i == 0) return with_sign(tail(), sign);      // beyond kTail
             const double y = zig_.f[i] + uniform() * (zig_.f[i + 1] - zig_.f[i]);
-            if (y < std::exp(-0.5 * x * x)) return sign * x;  // under the curve's wedge
+            if (y < std::exp(-0.5 * x * x)) return with_sign(x, sign);  // under the wedge
         }
     }
 
 private:
+    // x >= 0 with its sign bit xor-ed: the same value as +-1.0 * x, without the branch a
+    // random sign would mispredict half the time.
+    static double with_sign(double x, uint64_t sign) {
+        uint64_t u;
+        std::memcpy(&u, &x, sizeof u);
+        u ^= sign;
+        std::memcpy(&x, &u, sizeof u);
+        return x;
+    }
     double tail() {
         double a, b;
         do {
