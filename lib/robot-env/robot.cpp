@@ -1,6 +1,8 @@
 #include "robot.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace robotenv {
 
@@ -67,6 +69,35 @@ WheelSteps wheel_steps(const Robot& r, double a0, double a1) {
     return {s, s * (1.0 - 4.0 * (d - 0.5))};
 }
 
+namespace {
+// sin and cos of a, taken from the robot's kept end angle of the previous turn when a is
+// that angle to the bit (then they are exactly what sin and cos would give).
+void turn_sin_cos(const Robot& r, double a, double& s, double& c) {
+    uint64_t ua, uk;
+    std::memcpy(&ua, &a, sizeof ua);
+    std::memcpy(&uk, &r.turn_angle, sizeof uk);
+    if (ua == uk) {
+        s = r.turn_sin;
+        c = r.turn_cos;
+    } else {
+        s = std::sin(a);
+        c = std::cos(a);
+    }
+}
+
+// Moves the robot by radius * ((cos, sin)(end) - (cos, sin)(start)) and keeps end's.
+void turn(Robot& r, double radius, double start, double end) {
+    double s0, c0;
+    turn_sin_cos(r, start, s0, c0);
+    const double s1 = std::sin(end), c1 = std::cos(end);
+    r.x += radius * (c1 - c0);
+    r.y += radius * (s1 - s0);
+    r.turn_angle = end;
+    r.turn_sin = s1;
+    r.turn_cos = c1;
+}
+}  // namespace
+
 void arc_move(Robot& r, WheelSteps w) {
     const double vl = w.left, vr = w.right, half_pi = kPi / 2.0;
     if (std::fabs(vl - vr) < 1e-5) {
@@ -79,14 +110,12 @@ void arc_move(Robot& r, WheelSteps w) {
         const double omega = (vr - vl) / r.axle;
         theta_new = r.theta + omega;
         const double radius = vl / omega + r.axle / 2.0;
-        r.x += radius * (std::cos(theta_new - half_pi) - std::cos(r.theta - half_pi));
-        r.y += radius * (std::sin(theta_new - half_pi) - std::sin(r.theta - half_pi));
+        turn(r, radius, r.theta - half_pi, theta_new - half_pi);
     } else {        // turning right
         const double omega = (vl - vr) / r.axle;
         theta_new = r.theta - omega;
         const double radius = vr / omega + r.axle / 2.0;
-        r.x += radius * (std::cos(theta_new + half_pi) - std::cos(r.theta + half_pi));
-        r.y += radius * (std::sin(theta_new + half_pi) - std::sin(r.theta + half_pi));
+        turn(r, radius, r.theta + half_pi, theta_new + half_pi);
     }
     r.theta = wrap_angle_2pi(theta_new);
 }
