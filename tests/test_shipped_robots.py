@@ -1,0 +1,51 @@
+"""Every robot shipped in an experiment folder replays to its recorded post-evaluated fitness.
+
+The table names, per folder, the .ini a user replays with and the seed of the shipped
+run; `-t` uses the post-evaluation episodes (seed + 100000), so the replay repeats them.
+"""
+import os
+import re
+import subprocess
+
+import pytest
+
+from conftest import ROOT, run_es
+
+SHIPPED = [                      # folder, .ini for -t, seed
+    ("xcartpole", "cartpole.ini", 11),
+    ("xacrobot", "acrobot.ini", 1),
+    ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1),
+    ("xbalancebot", "balancebot.ini", 1),
+    ("xdpole", "ErDpole.ini", 1),
+    ("xdiscrim", "ErDiscrim.ini", 1),
+]
+
+
+def test_table_lists_every_shipped_robot():
+    tracked = subprocess.run(["git", "ls-files", "x*/bestgS*.npy"], cwd=ROOT, capture_output=True,
+                             text=True).stdout.split()
+    if not tracked:
+        pytest.skip("not a git checkout: cannot tell shipped files from run outputs")
+    shipped = {(os.path.dirname(p), int(re.search(r"bestgS(\d+)", p).group(1))) for p in tracked}
+    assert shipped == {(folder, seed) for folder, _, seed in SHIPPED}
+
+
+@pytest.mark.parametrize("folder, ini, seed", SHIPPED)
+def test_shipped_robot_replays_within_5_percent(folder, ini, seed):
+    path = os.path.join(ROOT, folder)
+    if not os.path.exists(os.path.join(path, f"bestgS{seed}.npy")):
+        pytest.fail(f"{folder} ships no bestgS{seed}.npy")
+    fit = open(os.path.join(path, f"S{seed}.fit")).read()
+    recorded = float(re.search(r"bestgfit (\S+)", fit).group(1))
+    result = run_es(["-f", ini, "-s", seed, "-t", f"bestgS{seed}.npy"], path, timeout=900)
+    assert result.returncode == 0, result.stderr[-2000:]
+    replayed = float(re.search(r"Postevaluation: Average Fitness (\S+)", result.stdout).group(1))
+    assert abs(replayed - recorded) <= 0.05 * abs(recorded) + 0.01, (replayed, recorded)
+
+
+def test_shipped_predprey_snapshots_replay_as_stored():
+    path = os.path.join(ROOT, "xpredprey")
+    result = run_es(["-f", "ErPredprey-small.ini", "-s", 1, "-t", "p-30-3"], path, timeout=900)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "Best 3 predators" in result.stdout and "Average predator reward" in result.stdout
+    assert "warning" not in result.stdout      # every replayed match equals its stored fitness
