@@ -32,8 +32,7 @@ class Policy:
         self.params = np.zeros(self.nparams, dtype=np.float64)
         self.ob = np.zeros(ninputs * nrobots, dtype=np.float32)
         self.ac = np.zeros(noutputs * nrobots, dtype=np.float32)
-        nneurons = ninputs + p.nhiddens * p.nlayers + noutputs * p.nbins
-        self.nact = np.zeros(nneurons * nrobots, dtype=np.float64)
+        self.nact = np.zeros(self.net.nneurons() * nrobots, dtype=np.float64)   # activations
         self.normvector = np.zeros(2 * ninputs, dtype=np.float64)
         self.net.copyGenotype(self.params)
         self.net.copyInput(self.ob)
@@ -73,9 +72,7 @@ class Policy:
             raise UsageError(f"{source} holds {values.size} values but this network needs "
                              f"{expected}{extra}: check the [POLICY] options")
         self.set_params(values[:self.nparams])
-        if self.normalize:
-            self.normvector[:] = values[self.nparams:expected]
-            self.net.setNormalizationVectors()
+        self.set_normalization_vector(values[self.nparams:expected])
 
     # --- normalisation -------------------------------------------------------------
     # The run's statistics live here (sum, sum of squares, count per input, with the
