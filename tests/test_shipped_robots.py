@@ -15,6 +15,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xcartpole", "cartpole.ini", 11),
     ("xacrobot", "acrobot.ini", 1),
     ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1),
+    ("xpendulum", "pendulum.ini", 1),
     ("xbalancebot", "balancebot.ini", 1),
     ("xdpole", "ErDpole.ini", 1),
     ("xdiscrim", "ErDiscrim.ini", 1),
