@@ -19,6 +19,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xbalancebot", "balancebot.ini", 1),
     ("xdpole", "ErDpole.ini", 1),
     ("xdiscrim", "ErDiscrim.ini", 1),
+    ("xhopper", "hopper.ini", 1),
 ]
 
 
