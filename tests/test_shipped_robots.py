@@ -20,6 +20,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xdpole", "ErDpole.ini", 1),
     ("xdiscrim", "ErDiscrim.ini", 1),
     ("xhopper", "hopper.ini", 1),
+    ("xhalfcheetah", "halfcheetah.ini", 1),
 ]
 
 
