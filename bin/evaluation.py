@@ -113,8 +113,9 @@ def _worker_main(connection, config):
             if message[0] == "context":
                 context = message[1]
                 policy.set_normalization_vector(context.normvector)
-            elif message[0] == "job":
-                connection.send(("result", message[1], run_job(policy, message[2], context, scratch)))
+            elif message[0] == "jobs":   # a batch of (index, job)
+                connection.send(("results", [(index, run_job(policy, job, context, scratch))
+                                             for index, job in message[1]]))
             else:
                 return
     except EOFError:
@@ -157,15 +158,18 @@ class ProcessEvaluator:
                           f"is kept: run the same command to resume")
 
     def run(self, jobs):
-        """Dynamic dispatch: a worker gets the next job as soon as it returns one."""
+        """Dynamic dispatch of small batches: a worker gets the next batch as soon as it
+        returns one. Batches of about a quarter of a worker's share keep the workers busy
+        when episodes are short, without leaving one worker last with a long batch."""
         results = [None] * len(jobs)
-        pending = list(range(len(jobs)))[::-1]
-        busy = {}
+        size = max(1, len(jobs) // (4 * len(self.connections)))
+        batches = [[(i, jobs[i]) for i in range(start, min(start + size, len(jobs)))]
+                   for start in range(0, len(jobs), size)][::-1]
+        busy = set()
         for worker, connection in enumerate(self.connections):
-            if pending:
-                index = pending.pop()
-                busy[worker] = index
-                self._send(connection, ("job", index, jobs[index]))
+            if batches:
+                busy.add(worker)
+                self._send(connection, ("jobs", batches.pop()))
         while busy:
             ready = multiprocessing.connection.wait([self.connections[w] for w in busy])
             for connection in ready:
@@ -176,12 +180,12 @@ class ProcessEvaluator:
                     self._failed(worker)
                 if message[0] == "error":
                     self._failed(worker, message[1])
-                results[message[1]] = message[2]
-                del busy[worker]
-                if pending:
-                    index = pending.pop()
-                    busy[worker] = index
-                    self._send(connection, ("job", index, jobs[index]))
+                for index, result in message[1]:
+                    results[index] = result
+                busy.discard(worker)
+                if batches:
+                    busy.add(worker)
+                    self._send(connection, ("jobs", batches.pop()))
         return results
 
     def close(self):
