@@ -1,5 +1,6 @@
 """Shared test helpers: the bin/ folder on sys.path and a way to run es.py as a user does."""
 import os
+import re
 import subprocess
 import sys
 
@@ -19,6 +20,12 @@ def run_script(script, args, cwd, timeout=600):
 
 def run_es(args, cwd, timeout=600):
     return run_script("es.py", args, cwd, timeout)
+
+
+def fit_value(folder, seed, key):
+    """A number of the S<seed>.fit line, e.g. fit_value(folder, 1, "bestgfit")."""
+    text = open(os.path.join(folder, f"S{seed}.fit")).read()
+    return float(re.search(rf"{key} (-?[\d.]+)", text).group(1))
 
 
 def write_ini(folder, text, name="test.ini"):

@@ -9,12 +9,11 @@ Runs are deterministic (fixed seeds, one worker), so the figures in the comments
 what these runs give; the thresholds leave room below them.
 """
 import os
-import re
 import sys
 
 import numpy as np
 
-from conftest import ROOT, run_es, write_ini
+from conftest import ROOT, fit_value, run_es, write_ini
 
 EXERCISES = os.path.join(ROOT, "exercises")
 if EXERCISES not in sys.path:
@@ -46,11 +45,6 @@ winit = 0
 # exercise 6's experiment: xdiscrim/ErDiscrim.ini with 10 million steps instead of 350,
 # and larger steps (ex6_discrim.SHORT_RUN_SETTINGS)
 DISCRIM_BUDGET = 10
-
-
-def fit_value(folder, seed, key):
-    text = open(os.path.join(folder, f"S{seed}.fit")).read()
-    return float(re.search(rf"{key} (-?[\d.]+)", text).group(1))
 
 
 def postevaluated(ini, seed, genotype=None):

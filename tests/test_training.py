@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from conftest import BIN, run_es, write_ini
+from conftest import BIN, fit_value, run_es, write_ini
 
 CARTPOLE = """[ADAPT]
 environment = CartPole-v1
@@ -44,11 +44,6 @@ winit = 1
 normalize = 1
 clip = 1
 """
-
-
-def fit_value(folder, seed, key):
-    text = open(os.path.join(folder, f"S{seed}.fit")).read()
-    return float(re.search(rf"{key} (-?[\d.]+)", text).group(1))
 
 
 def test_cartpole_reaches_maximum_fitness(workdir):
