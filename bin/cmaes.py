@@ -57,18 +57,20 @@ class CMAES(EvoAlgo):
         self.post_evaluate(mean if centroidfit > fitness[best] else candidates[best])
         self.es.tell(list(candidates), list(-fitness))   # cma minimises
         self.policy.set_params(self.es.mean)
-        self.last = dict(centroid=centroidfit, bestsam=float(fitness[best]), avg=float(fitness.mean()),
-                         sigma=float(self.es.sigma))
-        row = [self.steps, self.bestfit, self.bestgfit, self.last["avg"], centroidfit, fitness[best]]
-        return row, f"{self.progress()} {self.summary()}"
+        return dict(centroid=centroidfit, bestsam=float(fitness[best]), avg=float(fitness.mean()),
+                    sigma=float(self.es.sigma))
 
-    def summary(self):
-        s = self.last
+    def report(self, t, figures, gfit):
+        row = [self.steps, self.bestfit, self.bestgfit, figures["avg"], figures["centroid"],
+               figures["bestsam"]]
+        return row, f"{self.progress(t)} {self.summary(figures)}"
+
+    def summary(self, s):
         return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} centroid {s['centroid']:.2f} "
                 f"bestsam {s['bestsam']:.2f} avg {s['avg']:.2f} sigma {s['sigma']:.4f}")
 
     def fit_line(self):
-        return (f"Seed {self.seed} gen {self.generation_count} eval {self.steps} {self.summary()} "
+        return (f"Seed {self.seed} gen {self.reported} eval {self.steps} {self.summary(self.last)} "
                 f"runtime {self.runtime():.2f}")
 
     def extra_files(self):

@@ -24,7 +24,6 @@ with the same episode seed, so F is a function of the two networks.
 import math
 import os
 import sys
-import time
 
 import numpy as np
 
@@ -172,13 +171,16 @@ class Coevo2(EvoAlgo):
         local = float(np.mean(after) - np.mean(before))
         popfit = float(self.F[:P, :P].mean())
         weights = float(np.mean(np.abs(self.genomes)))
-        self.last = dict(side=side, popfit=popfit, local=local, accepted=accepted, gain=gain,
-                         weights=weights)
         every = self.config.adapt.saveeachg
         if every > 0 and g % every == 0:
             self.save_snapshot(g)
-        row = [self.steps, side, popfit, local, accepted, gain, weights]
-        return row, f"{self.progress()} {self.summary()}"
+        return dict(side=side, popfit=popfit, local=local, accepted=accepted, gain=gain,
+                    weights=weights)
+
+    def report(self, t, figures, gfit):
+        s = figures
+        row = [self.steps, s["side"], s["popfit"], s["local"], s["accepted"], s["gain"], s["weights"]]
+        return row, f"{self.progress(t)} {self.summary(s)}"
 
     def select_competitors(self, side, rng):
         """Diverse opponents: each opponent's profile is its results against the residents."""
@@ -255,30 +257,13 @@ class Coevo2(EvoAlgo):
                 f"{a.maxmsteps:g} batchSize {self.pairs} stepsize {a.stepsize:g} noiseStdDev "
                 f"{self.sigma:g} wdecay {a.wdecay} nparams {self.n} per population")
 
-    def summary(self):
-        s = self.last
+    def summary(self, s):
         return (f"{SIDE_NAMES[s['side']]} popfit {s['popfit']:.4f} {1 - s['popfit']:.4f} "
                 f"local {s['local']:+.4f} accepted {s['accepted']}/{self.selsize} "
                 f"global {s['gain']:+.4f} weights {s['weights']:.4f}")
 
     def finished(self):
         return self.steps >= self.budget or self.generation_count >= self.generations
-
-    def run(self):
-        """EvoAlgo's loop, also stopping after `generations`; a checkpoint every generation."""
-        if not self.resume():
-            self.start()
-        print(self.header())
-        self.started = time.time()
-        while not self.finished():
-            self.generation_count += 1
-            row, line = self.generation()
-            self.stats.append(row)
-            print(line, flush=True)
-            self.save_checkpoint()
-        self.save()
-        minutes, seconds = divmod(int(self.runtime()), 60)
-        print(f"Simulation time: {minutes}m{seconds}s")
 
     def resume(self):
         """As EvoAlgo's, but a run that did all its generations is complete too."""

@@ -7,6 +7,7 @@ redraws from the seed, so per generation only the centroid, seeds and fitnesses 
 Every job runs through `run_job`, whichever evaluator runs it, and the caller folds the
 results in job order: the numbers are the same for any number of workers.
 """
+import collections
 import dataclasses
 import multiprocessing
 import multiprocessing.connection
@@ -124,6 +125,72 @@ def _worker_main(connection, config):
         connection.send(("error", f"{type(err).__name__}: {err}", traceback.format_exc()))
 
 
+HELD_BATCHES = 2
+
+
+class Batches:
+    """The jobs of one evaluation, cut into batches in dispatch order.
+
+    Jobs with more episodes than most (a post-evaluation) come first, each alone. The
+    others follow in batches of about 1/(2 x workers) of the episodes not yet handed out
+    (at least one job): batches shrink towards the end, so no worker is left last with a
+    long one, and short episodes still travel many to a message.
+    """
+
+    def __init__(self, jobs, workers):
+        typical = collections.Counter(job.ntrials for job in jobs).most_common(1)[0][0]
+        self.long = [i for i, job in enumerate(jobs) if job.ntrials > typical]
+        self.rest = [i for i, job in enumerate(jobs) if job.ntrials <= typical]
+        self.jobs, self.workers, self.start = jobs, workers, 0
+        self.remaining = sum(jobs[i].ntrials for i in self.rest)
+
+    def __bool__(self):
+        return bool(self.long) or self.start < len(self.rest)
+
+    def next(self):
+        """(batch of (index, job), places it takes in a worker)."""
+        if self.long:
+            index = self.long.pop(0)
+            return [(index, self.jobs[index])], HELD_BATCHES
+        target = self.remaining / (2 * self.workers)
+        batch, episodes = [], 0
+        while self.start < len(self.rest):
+            index = self.rest[self.start]
+            if batch and episodes + self.jobs[index].ntrials > target:
+                break
+            batch.append((index, self.jobs[index]))
+            episodes += self.jobs[index].ntrials
+            self.start += 1
+        self.remaining -= episodes
+        return batch, 1
+
+
+def dispatch(jobs, workers, give, returned):
+    """Run `jobs` on `workers` workers: give(worker, batch) hands a batch over and
+    returned(busy workers) waits for one batch back. A worker holds up to two batches,
+    so it never waits for the master between them; a long job's batch fills both of its
+    places. Results come back in job order."""
+    results = [None] * len(jobs)
+    batches = Batches(jobs, workers)
+    held = [collections.deque() for _ in range(workers)]   # places taken, per batch held
+
+    def fill(worker):
+        while sum(held[worker]) < HELD_BATCHES and batches:
+            batch, places = batches.next()
+            give(worker, batch)
+            held[worker].append(places)
+
+    for worker in range(workers):
+        fill(worker)
+    while any(held):
+        worker, batch_results = returned([w for w in range(workers) if held[w]])
+        for index, result in batch_results:
+            results[index] = result
+        held[worker].popleft()     # batches come back in the order they were given
+        fill(worker)
+    return results
+
+
 class ProcessEvaluator:
     """Long-lived worker processes, each with its own environment and network."""
 
@@ -158,35 +225,22 @@ class ProcessEvaluator:
                           f"is kept: run the same command to resume")
 
     def run(self, jobs):
-        """Dynamic dispatch of small batches: a worker gets the next batch as soon as it
-        returns one. Batches of about a quarter of a worker's share keep the workers busy
-        when episodes are short, without leaving one worker last with a long batch."""
-        results = [None] * len(jobs)
-        size = max(1, len(jobs) // (4 * len(self.connections)))
-        batches = [[(i, jobs[i]) for i in range(start, min(start + size, len(jobs)))]
-                   for start in range(0, len(jobs), size)][::-1]
-        busy = set()
-        for worker, connection in enumerate(self.connections):
-            if batches:
-                busy.add(worker)
-                self._send(connection, ("jobs", batches.pop()))
-        while busy:
-            ready = multiprocessing.connection.wait([self.connections[w] for w in busy])
-            for connection in ready:
-                worker = self.connections.index(connection)
-                try:
-                    message = connection.recv()
-                except (EOFError, ConnectionResetError):
-                    self._failed(worker)
-                if message[0] == "error":
-                    self._failed(worker, message[1])
-                for index, result in message[1]:
-                    results[index] = result
-                busy.discard(worker)
-                if batches:
-                    busy.add(worker)
-                    self._send(connection, ("jobs", batches.pop()))
-        return results
+        return dispatch(jobs, len(self.connections), self._give, self._returned)
+
+    def _give(self, worker, batch):
+        self._send(self.connections[worker], ("jobs", batch))
+
+    def _returned(self, busy):
+        """(worker, [(index, result), ...]) of the next batch back from one of `busy`."""
+        connection = multiprocessing.connection.wait([self.connections[w] for w in busy])[0]
+        worker = self.connections.index(connection)
+        try:
+            message = connection.recv()
+        except (EOFError, ConnectionResetError):
+            self._failed(worker)
+        if message[0] == "error":
+            self._failed(worker, message[1])
+        return worker, message[1]
 
     def close(self):
         for connection in self.connections:

@@ -2,9 +2,18 @@
 output files, checkpoints and resuming.
 
 An algorithm subclass implements `start()` (initial state), `generation()` (one
-generation; returns its stat row and console line), `state()`/`set_state()` (what its
-checkpoint must hold) and may add files through `extra_files()`.
+generation; returns a dict of its figures), `report(t, figures, gfit)` (the stat row
+and console line of generation t, once its post-evaluated fitness gfit is known),
+`state()`/`set_state()` (what its checkpoint must hold) and may add files through
+`extra_files()`.
+
+Post-evaluation is overlapped: the candidate that generation t queues with
+`post_evaluate` runs together with the jobs of generation t+1, so that its nttrials
+episodes do not keep one worker busy while the others wait. Generation t's report is
+made as soon as that result is in, before generation t+1's results are folded, so
+its row holds what it would hold had the post-evaluation run at once.
 """
+import json
 import os
 import time
 
@@ -16,6 +25,9 @@ from errors import UsageError
 from evaluation import Context, Job, SerialEvaluator
 
 NO_FITNESS = -999999999.0
+CHECKPOINT_KEYS = {"algorithm", "nparams", "generation", "steps", "runtime", "bestfit", "bestgfit",
+                   "bestsol", "bestgsol", "stats", "last", "reported", "pending_generation",
+                   "pending_figures", "pending_params"}
 
 
 class EvoAlgo:
@@ -35,6 +47,9 @@ class EvoAlgo:
         self.bestgfit, self.bestgsol = NO_FITNESS, None
         self.stats = []
         self.elapsed_before = 0.0   # run time spent before the last resume
+        self.queued = None          # the candidate queued by this generation's post_evaluate
+        self.pending = None         # (generation, candidate or None, figures) awaiting its report
+        self.last, self.reported = {}, 0   # figures and number of the last reported generation
 
     # --- evaluation --------------------------------------------------------------------
     def begin_generation(self, centroid=None, sigma=0.0, noise=None):
@@ -44,13 +59,25 @@ class EvoAlgo:
         self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector, noise))
 
     def evaluate_jobs(self, jobs):
-        """Fitness of each job, in order; counts steps and gathers normalisation statistics."""
-        fitness = np.empty(len(jobs))
-        for i, result in enumerate(self.evaluator.run(jobs)):
-            fitness[i] = result.fitness
-            self.steps += result.steps
-            self.policy.absorb_stats(result.norm_stats)
+        """Fitness of each job, in order; counts steps and gathers normalisation statistics.
+        A post-evaluation still pending runs first, with these jobs."""
+        waiting = self.pending is not None and self.pending[1] is not None
+        if waiting:
+            jobs = [self.post_evaluation_job(self.pending[1])] + list(jobs)
+        results = self.evaluator.run(jobs)
+        if waiting:
+            self.fold(results[0])
+            self.finish_pending(results[0].fitness)
+            results = results[1:]
+        fitness = np.empty(len(results))
+        for i, result in enumerate(results):
+            fitness[i] = self.fold(result)
         return fitness
+
+    def fold(self, result):
+        self.steps += result.steps
+        self.policy.absorb_stats(result.norm_stats)
+        return result.fitness
 
     def evaluate(self, params, ntrials, episode_seed):
         """Fitness of `params` over `ntrials` episodes."""
@@ -70,13 +97,34 @@ class EvoAlgo:
             self.consider_best(fitness[i], params)
         return fitness
 
+    # --- post-evaluation ---------------------------------------------------------------
     def post_evaluate(self, params):
-        """Fitness on nttrials fixed episodes (seed + 100000), the same every generation."""
-        if self.policy.nttrials <= 0:
-            return float("nan")
-        gfit = self.evaluate(params, self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET)
-        self.consider_bestg(gfit, params)
-        return gfit
+        """Queue `params` for post-evaluation on nttrials fixed episodes (seed + 100000,
+        the same every generation); it runs with the next generation's jobs."""
+        if self.policy.nttrials > 0:
+            self.queued = np.array(params, dtype=np.float64)
+
+    def post_evaluation_job(self, params):
+        return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params)
+
+    def finish_pending(self, gfit=float("nan")):
+        """The pending generation's report, now that its post-evaluated fitness is known."""
+        t, params, figures = self.pending
+        self.pending = None
+        if params is not None:
+            self.consider_bestg(gfit, params)
+        row, line = self.report(t, figures, gfit)
+        self.last, self.reported, self.last_line = figures, t, line
+        self.stats.append(row)
+        print(line, flush=True)
+
+    def flush(self):
+        """Run a pending post-evaluation on its own (at the end of a run)."""
+        if self.pending is not None and self.pending[1] is not None:
+            result = self.evaluator.run([self.post_evaluation_job(self.pending[1])])[0]
+            self.finish_pending(self.fold(result))
+        elif self.pending is not None:
+            self.finish_pending()
 
     def consider_best(self, fitness, params):
         if fitness > self.bestfit:
@@ -94,21 +142,39 @@ class EvoAlgo:
     def path(self, name):
         return os.path.join(self.outdir, name.format(s=self.seed))
 
+    def advance(self):
+        """One generation; its report waits for its post-evaluation, if it queued one."""
+        self.generation_count += 1
+        self.queued = None
+        figures = self.generation()
+        self.pending = (self.generation_count, self.queued, figures)
+        self.queued = None
+        if self.pending[1] is None:
+            self.finish_pending()
+
+    def run_one_generation(self):
+        """advance() and flush(): the generation's (row, line), for tests and benchmarks."""
+        self.advance()
+        self.flush()
+        return self.stats[-1], self.last_line
+
+    def finished(self):
+        return self.steps >= self.budget
+
     def run(self):
         if not self.resume():
             self.start()
         print(self.header())
         self.started = time.time()
         last_save = time.time()
-        while self.steps < self.budget:
-            self.generation_count += 1
-            row, line = self.generation()
-            self.stats.append(row)
-            print(line, flush=True)
+        while not self.finished():
+            self.advance()
             self.save_checkpoint()
             if time.time() - last_save > self.config.adapt.saveeach * 60:
                 self.save()
                 last_save = time.time()
+        self.flush()
+        self.save_checkpoint()
         self.save()
         minutes, seconds = divmod(int(self.runtime()), 60)
         print(f"Simulation time: {minutes}m{seconds}s")
@@ -116,8 +182,8 @@ class EvoAlgo:
     def runtime(self):
         return self.elapsed_before + time.time() - self.started
 
-    def progress(self):
-        return f"Seed {self.seed} ({100.0 * self.steps / self.budget:.1f}%) gen {self.generation_count} " \
+    def progress(self, t):
+        return f"Seed {self.seed} ({100.0 * self.steps / self.budget:.1f}%) gen {t} " \
                f"msteps {self.steps // 1000000}"
 
     # --- files -------------------------------------------------------------------------
@@ -130,7 +196,8 @@ class EvoAlgo:
         files.save_npy(self.path("statS{s}.npy"), np.asarray(self.stats, dtype=np.float64).ravel())
         for name, array in self.extra_files().items():
             files.save_npy(self.path(name), array)
-        files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
+        if self.reported:
+            files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
         print("save data", flush=True)
 
     def extra_files(self):
@@ -142,6 +209,7 @@ class EvoAlgo:
 
     def save_checkpoint(self):
         empty = np.zeros(0)
+        t, params, figures = self.pending or (0, None, {})
         files.save_npz(
             self.checkpoint_path(), algorithm=np.array(self.name),
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
@@ -150,6 +218,9 @@ class EvoAlgo:
             bestsol=empty if self.bestsol is None else self.bestsol,
             bestgsol=empty if self.bestgsol is None else self.bestgsol,
             stats=np.asarray(self.stats, dtype=np.float64),
+            last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
+            pending_generation=np.int64(t), pending_figures=np.array(json.dumps(figures)),
+            pending_params=empty if params is None else params,
             **self.policy.normalization_state(), **self.state())
 
     def resume(self):
@@ -161,8 +232,12 @@ class EvoAlgo:
             ckpt = dict(np.load(path, allow_pickle=False))
         except (OSError, ValueError) as err:
             raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
-        if int(ckpt["steps"]) >= self.budget:
+        if int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0:
             return False   # that run is complete: start a new one
+        missing = CHECKPOINT_KEYS - set(ckpt)
+        if missing:
+            raise UsageError(f"the checkpoint {path} lacks {', '.join(sorted(missing))} (an older "
+                             f"version wrote it?); delete it to start afresh")
         if str(ckpt["algorithm"]) != self.name or int(ckpt["nparams"]) != self.policy.nparams:
             raise UsageError(f"the checkpoint {path} is from another algorithm or network "
                              f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); delete it "
@@ -174,6 +249,11 @@ class EvoAlgo:
         self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
         self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
         self.stats = [row for row in ckpt["stats"]]
+        self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
+        if int(ckpt["pending_generation"]):
+            params = ckpt["pending_params"]
+            self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
+                            json.loads(str(ckpt["pending_figures"])))
         self.policy.set_normalization_state(ckpt)
         self.set_state(ckpt)
         print(f"Resuming seed {self.seed} after generation {self.generation_count} from {path} "
@@ -192,6 +272,10 @@ class EvoAlgo:
 
     def set_state(self, ckpt):
         pass
+
+    def report(self, t, figures, gfit):
+        """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
+        raise NotImplementedError
 
     def header(self):
         return ""

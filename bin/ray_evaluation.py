@@ -1,17 +1,16 @@
 """The same evaluation on a Ray cluster (optional: pip install -e ".[ray]").
 
-Each actor owns an environment and a network, like a worker process; jobs go to
-whichever actor is free and results come back in job order, so a run on a cluster
+Each actor owns an environment and a network, like a worker process; batches of jobs
+go to actors as in evaluation.dispatch and results come back in job order, so a run on a cluster
 writes the same files as a run on one core. With `ray_address` the run joins an
 existing cluster (`ray start --head` on one machine, `ray start --address=...` on the
 others); without it a local Ray instance starts with one CPU per worker.
 """
+import dataclasses
 import os
 
 from errors import UsageError
-import dataclasses
-
-from evaluation import Scratch, WorkerError, run_job
+from evaluation import Scratch, WorkerError, dispatch, run_job
 
 
 def _import_ray():
@@ -46,8 +45,9 @@ class RayEvaluator:
                 self.context = context
                 self.policy.set_normalization_vector(context.normvector)
 
-            def run(self, job):
-                return run_job(self.policy, job, self.context, self.scratch)
+            def run(self, batch):
+                return [(index, run_job(self.policy, job, self.context, self.scratch))
+                        for index, job in batch]
 
         self.actors = [Worker.remote(config) for _ in range(workers)]
 
@@ -64,19 +64,16 @@ class RayEvaluator:
                               f"is kept: run the same command to resume") from None
 
     def run(self, jobs):
-        results = [None] * len(jobs)
-        pending = list(range(len(jobs)))[::-1]
-        running = {}
-        free = list(self.actors)
-        while pending or running:
-            while free and pending:
-                actor, index = free.pop(), pending.pop()
-                running[actor.run.remote(jobs[index])] = (actor, index)
-            done, _ = self.ray.wait(list(running), num_returns=1)
-            actor, index = running.pop(done[0])
-            results[index] = self._get(done[0])
-            free.append(actor)
-        return results
+        self.running = {}   # object ref -> actor index
+        return dispatch(jobs, len(self.actors), self._give, self._returned)
+
+    def _give(self, worker, batch):
+        self.running[self.actors[worker].run.remote(batch)] = worker
+
+    def _returned(self, busy):
+        """The oldest batch of a busy actor: an actor runs its batches in order."""
+        done, _ = self.ray.wait(list(self.running), num_returns=1)
+        return self.running.pop(done[0]), self._get(done[0])
 
     def close(self):
         for actor in self.actors:

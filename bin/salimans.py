@@ -95,12 +95,11 @@ class Salimans(EvoAlgo):
         if self.config.adapt.evalcenter:
             centroidfit = results[2 * B]
             self.consider_best(centroidfit, self.theta)
-        if policy.nttrials > 0:
-            if centroidfit > bestsam:
-                candidate = self.theta
-            else:
-                perturbed(self.theta, sigma, noise[best_index // 2], jobs[best_index].pair[2], out=candidate)
-            self.post_evaluate(candidate)
+        if centroidfit > bestsam:
+            self.post_evaluate(self.theta)
+        else:
+            self.post_evaluate(perturbed(self.theta, sigma, noise[best_index // 2],
+                                         jobs[best_index].pair[2], out=candidate))
 
         utilities = centered_ranks(fitness)
         weights = utilities[0::2] - utilities[1::2]
@@ -110,20 +109,21 @@ class Salimans(EvoAlgo):
             direction += WEIGHT_DECAY * self.theta
         self.theta += self.adam.step(direction)
         policy.set_params(self.theta)
-
-        self.last = dict(centroid=centroidfit, bestsam=bestsam, avg=float(fitness.mean()),
-                         weightsize=float(np.mean(np.abs(self.theta))))
         self.save_snapshot()
-        row = [self.steps, self.bestfit, self.bestgfit, self.last["avg"], centroidfit, bestsam]
-        return row, f"{self.progress()} {self.summary()}"
+        return dict(centroid=centroidfit, bestsam=float(bestsam), avg=float(fitness.mean()),
+                    weightsize=float(np.mean(np.abs(self.theta))))
 
-    def summary(self):
-        s = self.last
+    def report(self, t, figures, gfit):
+        row = [self.steps, self.bestfit, self.bestgfit, figures["avg"], figures["centroid"],
+               figures["bestsam"]]
+        return row, f"{self.progress(t)} {self.summary(figures)}"
+
+    def summary(self, s):
         return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} centroid {s['centroid']:.2f} "
                 f"bestsam {s['bestsam']:.2f} avg {s['avg']:.2f} weightsize {s['weightsize']:.2f}")
 
     def fit_line(self):
-        return (f"Seed {self.seed} gen {self.generation_count} eval {self.steps} {self.summary()} "
+        return (f"Seed {self.seed} gen {self.reported} eval {self.steps} {self.summary(self.last)} "
                 f"runtime {self.runtime():.2f}")
 
     def extra_files(self):

@@ -40,22 +40,25 @@ class SSS(EvoAlgo):
         fitness = self.evaluate_population(self.population, t)
         ranking = np.argsort(-fitness, kind="stable")        # best first, ties: lower index
         best = ranking[0]
-        gbest = self.post_evaluate(self.population[best])
+        self.post_evaluate(self.population[best])
+        figures = dict(cbestfit=float(fitness[best]), avgfit=float(fitness.mean()),
+                       weightsize=float(np.mean(np.abs(self.population[best]))))
         for i in range(half):
             mutation = seeding.generator(self.seed, seeding.MUTATION, t, i).standard_normal(self.policy.nparams)
             self.population[ranking[half + i]] = self.population[ranking[i]] + self.sigma * mutation
-        self.last = dict(cbestfit=float(fitness[best]), cbestgfit=gbest, avgfit=float(fitness.mean()),
-                         weightsize=float(np.mean(np.abs(self.population[best]))))
-        row = [self.steps, self.bestfit, self.bestgfit, fitness[best], gbest, self.last["avgfit"]]
-        return row, f"{self.progress()} {self.summary()}"
+        return figures
 
-    def summary(self):
-        s = self.last
+    def report(self, t, figures, gfit):
+        figures["cbestgfit"] = float(gfit)
+        row = [self.steps, self.bestfit, self.bestgfit, figures["cbestfit"], gfit, figures["avgfit"]]
+        return row, f"{self.progress(t)} {self.summary(figures)}"
+
+    def summary(self, s):
         return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} cbestfit {s['cbestfit']:.2f} "
                 f"cbestgfit {s['cbestgfit']:.2f} avgfit {s['avgfit']:.2f} weightsize {s['weightsize']:.2f}")
 
     def fit_line(self):
-        return f"{self.progress()} {self.summary()} runtime {self.runtime():.2f}"
+        return f"{self.progress(self.reported)} {self.summary(self.last)} runtime {self.runtime():.2f}"
 
     def state(self):
         return {"population": self.population}

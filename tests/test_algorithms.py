@@ -55,8 +55,8 @@ def test_sss_generation_best_is_the_real_maximum(tmp_path):
     algo.start()
     algo.population += np.random.default_rng(0).standard_normal(algo.population.shape)
     before = algo.population.copy()
-    algo.generation_count = 1
-    row, _ = algo.generation()
+    algo.generation_count = 0
+    row, _ = algo.run_one_generation()
     fitness = [policy.fitness(x) for x in before]
     order = np.argsort(-np.array(fitness), kind="stable")
     assert row[3] == pytest.approx(max(fitness))

@@ -61,8 +61,8 @@ def test_one_generation_matches_the_equations(tmp_path, wdecay):
     algo = Salimans(policy, make_config(wdecay=wdecay), seed=7, outdir=str(tmp_path))
     algo.start()
     theta0 = algo.theta.copy()
-    algo.generation_count = 1
-    row, line = algo.generation()
+    algo.generation_count = 0
+    row, line = algo.run_one_generation()
     expected, fitness = expected_generation(policy, theta0, 7, 1, 3, 0.02, 0.01, wdecay)
     assert algo.theta == pytest.approx(expected, rel=1e-12, abs=1e-15)
     centroid = policy.fitness(theta0)
@@ -78,8 +78,8 @@ def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
     policy = QuadraticPolicy(4)
     algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
     algo.start()
-    algo.generation_count = 1
-    algo.generation()
+    algo.generation_count = 0
+    algo.run_one_generation()
     seeds = [s for _, _, s in policy.seeds]
     assert seeds[0] == seeds[1] and seeds[2] == seeds[3] and seeds[0] != seeds[2]
     assert len(set(seeds[:7])) == 4          # 3 pairs + the centroid
@@ -90,8 +90,8 @@ def test_sameenvcond_gives_every_candidate_the_generation_seed(tmp_path):
     policy = QuadraticPolicy(4)
     algo = Salimans(policy, make_config(sameenvcond=1), seed=7, outdir=str(tmp_path))
     algo.start()
-    algo.generation_count = 5
-    algo.generation()
+    algo.generation_count = 4
+    algo.run_one_generation()
     assert [s for _, _, s in policy.seeds[:-1]] == [7 + 5] * 7
 
 
@@ -100,8 +100,8 @@ def test_posteval_picks_centroid_only_when_strictly_better(tmp_path):
     policy.set_params(policy.target)            # the centroid is the optimum
     algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
     algo.start()
-    algo.generation_count = 1
-    algo.generation()
+    algo.generation_count = 0
+    algo.run_one_generation()
     assert np.array_equal(policy.seeds[-1][0], policy.target)
 
 
@@ -109,8 +109,8 @@ def test_evalcenter_zero_skips_the_centroid(tmp_path):
     policy = QuadraticPolicy(4)
     algo = Salimans(policy, make_config(evalcenter=0), seed=7, outdir=str(tmp_path))
     algo.start()
-    algo.generation_count = 1
-    row, _ = algo.generation()
+    algo.generation_count = 0
+    row, _ = algo.run_one_generation()
     assert len(policy.seeds) == 6 + 1 and math.isnan(row[4])
 
 

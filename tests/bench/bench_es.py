@@ -31,10 +31,9 @@ def per_generation_ms(nparams, pairs=20, generations=10):
         algo.start()
         algo.started = time.time()
         best = float("inf")
-        for g in range(1, generations + 1):
-            algo.generation_count = g
+        for _ in range(generations):
             t0 = time.process_time()
-            algo.stats.append(algo.generation()[0])
+            algo.advance()
             algo.save_checkpoint()
             best = min(best, time.process_time() - t0)
     return best * 1000

@@ -31,12 +31,11 @@ def seconds_per_generation(cfg, workers, generations, seed=1):
         algo = Salimans(policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
         algo.start()
         algo.started = time.time()
-        algo.generation_count = 1
-        algo.generation()                      # warm-up (worker start, first episodes)
+        algo.run_one_generation()              # warm-up (worker start, first episodes)
         t0 = time.perf_counter()
-        for g in range(2, generations + 2):
-            algo.generation_count = g
-            algo.generation()
+        for _ in range(generations):
+            algo.advance()
+        algo.flush()
         return (time.perf_counter() - t0) / generations, algo.steps
     finally:
         evaluator.close()
