@@ -35,7 +35,8 @@ class Context:
     centroid: np.ndarray = None
     sigma: float = 0.0
     normvector: np.ndarray = None
-    noise: np.ndarray = None       # the perturbations, when the evaluator shares our memory
+    pairs: int = 0                 # rows of the generation's perturbation matrix
+    noise: np.ndarray = None       # that matrix, when the evaluator shares our memory
 
 
 @dataclasses.dataclass
@@ -53,26 +54,25 @@ def perturbed(centroid, sigma, noise, sign, out=None):
 
 
 class Scratch:
-    """Per-evaluator buffers: the candidate vector and the last perturbation redrawn."""
+    """Per-evaluator buffers: the candidate vector and the last perturbations redrawn."""
 
     def __init__(self, size):
         self.candidate = np.empty(size)
-        self.noise = np.empty(size)
-        self.noise_key = None
+        self.noise, self.noise_key = None, None
 
 
 def job_params(job, context, scratch):
     if job.params is not None:
         return job.params
     t, index, sign = job.pair
-    if context.noise is not None:
-        noise = context.noise[index]
-    else:   # redraw it; the two members of a pair often come one after the other
-        if scratch.noise_key != (context.run_seed, t, index):
-            seeding.normal_vector(context.run_seed, t, index, len(context.centroid), out=scratch.noise)
-            scratch.noise_key = (context.run_seed, t, index)
+    noise = context.noise
+    if noise is None:   # redraw the generation's matrix once, for all its jobs here
+        if scratch.noise_key != (context.run_seed, t):
+            scratch.noise = seeding.perturbations(context.run_seed, t, context.pairs,
+                                                  len(context.centroid))
+            scratch.noise_key = (context.run_seed, t)
         noise = scratch.noise
-    return perturbed(context.centroid, context.sigma, noise, sign, out=scratch.candidate)
+    return perturbed(context.centroid, context.sigma, noise[index], sign, out=scratch.candidate)
 
 
 def run_job(policy, job, context, scratch):

@@ -52,11 +52,11 @@ class EvoAlgo:
         self.last, self.reported = {}, 0   # figures and number of the last reported generation
 
     # --- evaluation --------------------------------------------------------------------
-    def begin_generation(self, centroid=None, sigma=0.0, noise=None):
+    def begin_generation(self, centroid=None, sigma=0.0, noise=None, pairs=0):
         """Normalisation from all statistics so far; tell the evaluator what jobs share."""
         self.policy.update_normalization()
         normvector = self.policy.normvector.copy() if self.policy.normalize else None
-        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector, noise))
+        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector, pairs, noise))
 
     def evaluate_jobs(self, jobs):
         """Fitness of each job, in order; counts steps and gathers normalisation statistics.

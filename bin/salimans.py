@@ -68,16 +68,13 @@ class Salimans(EvoAlgo):
                 f"sameEnvCond {a.sameenvcond} nparams {self.policy.nparams}")
 
     def perturbations(self, t):
-        """One row per pair; any row can be regenerated alone from (seed, t, row)."""
-        noise = np.empty((self.pairs, self.policy.nparams))
-        for b in range(self.pairs):
-            seeding.normal_vector(self.seed, t, b, self.policy.nparams, out=noise[b])
-        return noise
+        """One row per pair; any process can redraw them from (seed, t)."""
+        return seeding.perturbations(self.seed, t, self.pairs, self.policy.nparams)
 
     def generation(self):
         t, B, sigma, policy = self.generation_count, self.pairs, self.sigma, self.policy
         noise = self.perturbations(t)
-        self.begin_generation(self.theta, sigma, noise)
+        self.begin_generation(self.theta, sigma, noise, B)
         jobs = [Job(policy.ntrials, self.episode_seed(t, b), pair=(t, b, sign))
                 for b in range(B) for sign in (1.0, -1.0)]
         if self.config.adapt.evalcenter:   # its episodes: those of a pair index after the last

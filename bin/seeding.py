@@ -7,7 +7,7 @@ candidates are evaluated, on the number of workers, or on where a run was resume
 import numpy as np
 
 # stream tags: the first element of every key after the seed
-NOISE = 1        # parameter perturbations
+NOISE = 1        # parameter perturbations (per generation)
 EPISODES = 2     # episode seeds of a candidate's evaluation
 NORMALIZE = 3    # which episodes collect normalisation statistics
 MUTATION = 4     # SSS mutations and other algorithm decisions
@@ -29,9 +29,8 @@ def derive(seed, *key):
     return int(state) & 0x7FFFFFFF
 
 
-def normal_vector(seed, t, index, size, out=None):
-    """The OpenAI-ES perturbation of pair `index` in generation t (any process can redraw it)."""
-    if out is None:
-        out = np.empty(size)
-    generator(seed, NOISE, t, index).standard_normal(out=out)
-    return out
+def perturbations(seed, t, pairs, size):
+    """The OpenAI-ES perturbations of generation t, one row per pair. One generator draws
+    them all: any process can redraw the matrix in about a millisecond per 100k numbers,
+    where a generator per row would cost more to set up than to draw from."""
+    return generator(seed, NOISE, t).standard_normal((pairs, size))

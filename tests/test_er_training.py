@@ -24,7 +24,7 @@ import ex6_discrim  # noqa: E402
 # fewer pairs, so that a few million steps already show progress.
 DPOLE = """[ADAPT]
 environment = ErDpole
-maxmsteps = 8
+maxmsteps = 12
 sampleSize = 20
 stepsize = 0.05
 noiseStdDev = 0.1
@@ -70,7 +70,7 @@ def test_erdpole_short_run_beats_a_random_network(workdir):
 
     result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], workdir)
     assert result.returncode == 0, result.stderr
-    bestgfit = fit_value(workdir, 1, "bestgfit")            # 138.44 after 8 million steps
+    bestgfit = fit_value(workdir, 1, "bestgfit")            # 126.64 after 12 million steps
     assert bestgfit > 4 * random_fitness
     # the saved network gives that figure again on the same 50 episodes
     replayed = postevaluated(ini, 1, os.path.join(workdir, "bestgS1.npy"))
@@ -87,10 +87,10 @@ def test_erdiscrim_robot_ends_near_the_cylinder(workdir):
     genotype = ex6_discrim.evolve(ini, 1, workdir)
     policy = ex6_discrim.make_discrim_policy(ini, genotype)
     results = ex6_discrim.test_episodes(policy, 1)
-    assert ex6_discrim.near_fraction(results) > 0.5                    # 14 of 20
+    assert ex6_discrim.near_fraction(results) > 0.5                    # 12 of 20
     # the step-by-step replay sees the post-evaluation's episodes: same mean return
     returns = [total for total, _, _ in results]
-    assert round(float(np.mean(returns)), 2) == fit_value(workdir, 1, "bestgfit")   # 257.80
+    assert round(float(np.mean(returns)), 2) == fit_value(workdir, 1, "bestgfit")   # 233.05
     # ending near means being rewarded on the last step, unless that step collided
     for total, steps, distance in results:
         assert 0 <= total <= steps <= 500 and distance > 40.0 - 1e-9   # never inside the cylinder

@@ -65,3 +65,27 @@ def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
     assert "worker" in err and "died" in err and "resume" in err
     state = np.load(checkpoint)
     assert int(state["generation"]) >= 1 and state["theta"].size > 0
+
+
+def test_batches_send_the_long_job_alone_first_then_shrink():
+    sys.path.insert(0, BIN)
+    from evaluation import HELD_BATCHES, Batches, Job, dispatch
+    jobs = [Job(3, 0)] + [Job(1, i) for i in range(1, 41)]      # post-evaluation + 40 samples
+    batches = Batches(jobs, workers=2)
+    first, places = batches.next()
+    assert [i for i, _ in first] == [0] and places == HELD_BATCHES
+    sizes, order = [], []
+    while batches:
+        batch, places = batches.next()
+        assert places == 1
+        sizes.append(len(batch))
+        order += [i for i, _ in batch]
+    assert order == list(range(1, 41))                 # every other job once, in order
+    assert sizes[0] == 10 and sizes[-1] == 1           # a quarter of 40 episodes, down to one
+    assert all(a >= b for a, b in zip(sizes, sizes[1:]))
+
+    # a fake pool of two workers that answer in turn: results come back in job order
+    given = []
+    results = dispatch(jobs, 2, lambda w, batch: given.append((w, batch)),
+                       lambda busy: (given[0][0], [(i, -i) for i, _ in given.pop(0)[1]]))
+    assert results == [-i for i in range(41)]

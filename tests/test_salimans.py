@@ -36,8 +36,7 @@ def test_adam_first_steps_by_hand():
 
 def expected_generation(policy, theta, seed, t, pairs, sigma, stepsize, wdecay):
     """The update of algorithms.md written out with loops, independently of salimans.py."""
-    noise = [np.random.default_rng(np.random.SeedSequence([seed, 1, t, b])).standard_normal(len(theta))
-             for b in range(pairs)]
+    noise = np.random.default_rng(np.random.SeedSequence([seed, 1, t])).standard_normal((pairs, len(theta)))
     fitness = []
     for b in range(pairs):
         fitness.append(policy.fitness(theta + sigma * noise[b]))

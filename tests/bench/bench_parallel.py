@@ -5,11 +5,21 @@ process and with two workers (same seed, so the same episodes); the script print
 seconds per generation, the efficiency (target >= 1.8) and the overhead of the parallel
 machinery, estimated as parallel time - serial time / 2, as a share of a generation.
 
-    python3 tests/bench/bench_parallel.py [generations]
+Two starting points: the .ini's random initial network (short episodes, where a
+generation is cheap and the machinery weighs most) and the folder's shipped centroid
+(a trained network: long episodes, where the time of a real run goes).
+
+    python3 tests/bench/bench_parallel.py [generations [folder ...]]
+
+Needs idle cores: run nothing else meanwhile.
 """
+import contextlib
+import io
 import os
 import sys
 import time
+
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
@@ -21,37 +31,61 @@ import problems  # noqa: E402
 from salimans import Salimans  # noqa: E402
 
 SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini")]
+TRAINED = "centroidS1.npy"
+NORMALISATION_WEIGHT = 1e6   # episodes' worth of statistics behind a loaded normalisation vector
 
 
-def seconds_per_generation(cfg, workers, generations, seed=1):
+def load_trained(policy, path):
+    """Start from a saved genotype; its normalisation vector becomes statistics that the
+    few generations of the benchmark barely move."""
+    policy.load_genotype(np.load(path), source=path)
+    if policy.normalize:
+        n = policy.ninputs
+        mean, std = policy.normvector[:n], policy.normvector[n:]
+        policy.norm_count = NORMALISATION_WEIGHT
+        policy.norm_sum = mean * NORMALISATION_WEIGHT
+        policy.norm_sumsq = (std ** 2 + mean ** 2) * NORMALISATION_WEIGHT
+
+
+def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
     policy = problems.make_policy(cfg)
     policy.reset(seed)
+    if trained:
+        load_trained(policy, trained)
     evaluator = evaluation.make_evaluator(cfg, policy, workers)
     try:
         algo = Salimans(policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
         algo.start()
         algo.started = time.time()
-        algo.run_one_generation()              # warm-up (worker start, first episodes)
-        t0 = time.perf_counter()
-        for _ in range(generations):
-            algo.advance()
-        algo.flush()
-        return (time.perf_counter() - t0) / generations, algo.steps
+        with contextlib.redirect_stdout(io.StringIO()):
+            algo.run_one_generation()              # warm-up (worker start, first episodes)
+            t0 = time.perf_counter()
+            steps0 = algo.steps
+            for _ in range(generations):
+                algo.advance()
+            algo.flush()
+        return (time.perf_counter() - t0) / generations, (algo.steps - steps0) / generations
     finally:
         evaluator.close()
 
 
 def main():
     generations = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+    chosen = sys.argv[2:] or [folder for folder, _ in SETTINGS]
     for folder, ini in SETTINGS:
+        if folder not in chosen:
+            continue
         os.chdir(os.path.join(ROOT, folder))
         cfg = configuration.load(ini)
-        serial, steps = seconds_per_generation(cfg, 1, generations)
-        parallel, _ = seconds_per_generation(cfg, 2, generations)
-        overhead = max(parallel - serial / 2, 0.0)
-        print(f"{folder:8s} {serial:7.3f} s/gen serial, {parallel:7.3f} s/gen with 2 workers: "
-              f"efficiency {serial / parallel:4.2f} (target >= 1.8), parallel overhead "
-              f"{100 * overhead / parallel:4.1f}% of a generation (target < 5%)")
+        starts = [("initial", None)] + ([("trained", TRAINED)] if os.path.exists(TRAINED) else [])
+        for label, trained in starts:
+            serial, steps = seconds_per_generation(cfg, 1, generations, trained)
+            parallel, _ = seconds_per_generation(cfg, 2, generations, trained)
+            overhead = max(parallel - serial / 2, 0.0)
+            print(f"{folder:8s} {label:8s} {steps:9.0f} steps/gen {serial:7.3f} s/gen serial, "
+                  f"{parallel:7.3f} s/gen with 2 workers: efficiency {serial / parallel:4.2f} "
+                  f"(target >= 1.8), parallel overhead {100 * overhead / parallel:4.1f}% of a "
+                  f"generation (target < 5%)", flush=True)
 
 
 if __name__ == "__main__":
