@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mt64.h"
+
 namespace evo {
 
 class Evonet {
@@ -95,7 +97,7 @@ private:
     double count_;
     std::vector<double> sum_, sumsq_, mean_, std_;
 
-    std::mt19937_64 rng_;
+    Mt64 rng_;                       // std::mt19937_64's numbers, refilled faster
     std::normal_distribution<double> gauss_;
 
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,

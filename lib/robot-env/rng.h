@@ -1,11 +1,12 @@
-// A task's own random numbers: a seeded std::mt19937_64 with portable uniform and
+// A task's own random numbers: a seeded MT19937-64 (lib/common/mt64.h) with portable uniform and
 // Gaussian draws (written out here rather than taken from <random>'s distributions,
 // whose algorithms differ between standard libraries).
 #pragma once
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <random>
+
+#include "mt64.h"
 
 namespace robotenv {
 
@@ -75,7 +76,7 @@ private:
         return ZigguratTables::kTail + a;
     }
 
-    std::mt19937_64 engine_;
+    evo::Mt64 engine_;  // std::mt19937_64's numbers, refilled faster
     const ZigguratTables& zig_;
 };
 
