@@ -72,8 +72,7 @@ Evonet::Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int 
                int nlayers, int /*nhiddens2: ignored, as in the original*/, int bias,
                int netType, int actFunct, int outType, int wInit, int clip, int normalize,
                int randAct, double randActR, double wrange, int nbins, double low,
-               double high)
-    : gauss_(0.0, 1.0) {
+               double high) {
     if (nnetworks < 1) throw std::invalid_argument("nnetworks must be >= 1");
     if (ninputs < 1) throw std::invalid_argument("ninputs must be >= 1");
     if (noutputs < 1) throw std::invalid_argument("noutputs must be >= 1");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mt64.h"
+#include "polar_normal.h"
 
 namespace evo {
 
@@ -98,7 +99,7 @@ private:
     std::vector<double> sum_, sumsq_, mean_, std_;
 
     Mt64 rng_;                       // std::mt19937_64's numbers, refilled faster
-    std::normal_distribution<double> gauss_;
+    PolarNormal gauss_;              // std::normal_distribution<double>'s numbers, inlined
 
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
