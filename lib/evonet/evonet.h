@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "mt64.h"
+#include "polar_normal.h"
+
 namespace evo {
 
 class Evonet {
@@ -95,8 +98,8 @@ private:
     double count_;
     std::vector<double> sum_, sumsq_, mean_, std_;
 
-    std::mt19937_64 rng_;
-    std::normal_distribution<double> gauss_;
+    Mt64 rng_;                       // std::mt19937_64's numbers, refilled faster
+    PolarNormal gauss_;              // std::normal_distribution<double>'s numbers, inlined
 
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
