@@ -21,6 +21,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xdiscrim", "ErDiscrim.ini", 1),
     ("xhopper", "hopper.ini", 1),
     ("xhalfcheetah", "halfcheetah.ini", 1),
+    ("xant", "ant.ini", 1),
 ]
 
 
