@@ -119,8 +119,8 @@ def _worker_main(connection, config):
                                              for index, job in message[1]]))
             else:
                 return
-    except EOFError:
-        return
+    except (EOFError, BrokenPipeError, ConnectionResetError):
+        return   # the master is gone: nothing to report to
     except BaseException as err:   # report anything, then stop: the master ends the run
         connection.send(("error", f"{type(err).__name__}: {err}", traceback.format_exc()))
 
