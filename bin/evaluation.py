@@ -12,6 +12,7 @@ import dataclasses
 import multiprocessing
 import multiprocessing.connection
 import os
+import time
 import traceback
 
 import numpy as np
@@ -44,6 +45,7 @@ class Result:
     fitness: float
     steps: int
     norm_stats: tuple = None       # (sum, sum of squares, count) collected, or None
+    seconds: float = 0.0           # wall time of the episodes (for benchmarks: what is not machinery)
 
 
 def perturbed(centroid, sigma, noise, sign, out=None):
@@ -77,8 +79,9 @@ def job_params(job, context, scratch):
 
 def run_job(policy, job, context, scratch):
     policy.set_params(job_params(job, context, scratch))
+    start = time.perf_counter()
     fitness, steps = policy.rollout(job.ntrials, job.seed)
-    return Result(fitness, steps, policy.collected_stats)
+    return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
 
 
 class SerialEvaluator:

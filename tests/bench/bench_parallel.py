@@ -3,7 +3,10 @@
 For the xhopper and xdpole settings, a few OpenAI-ES generations are run with one
 process and with two workers (same seed, so the same episodes); the script prints the
 seconds per generation, the efficiency (target >= 1.8) and the overhead of the parallel
-machinery, estimated as parallel time - serial time / 2, as a share of a generation.
+machinery: the time the two workers are not running episodes (a generation's time minus
+half the episodes' time, as the workers measure it), as a share of a generation. When
+the efficiency falls short with a small overhead, the episodes themselves ran slower in
+two processes at once (shared caches and memory), which the machinery cannot change.
 
 Two starting points: the .ini's random initial network (short episodes, where a
 generation is cheap and the machinery weighs most) and the folder's shipped centroid
@@ -53,6 +56,14 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
     if trained:
         load_trained(policy, trained)
     evaluator = evaluation.make_evaluator(cfg, policy, workers)
+    episode_seconds = []
+    run = evaluator.run
+
+    def timed_run(jobs):
+        results = run(jobs)
+        episode_seconds.append(sum(result.seconds for result in results))
+        return results
+    evaluator.run = timed_run
     try:
         algo = Salimans(policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
         algo.start()
@@ -61,10 +72,14 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
             algo.run_one_generation()              # warm-up (worker start, first episodes)
             t0 = time.perf_counter()
             steps0 = algo.steps
+            episode_seconds.clear()
             for _ in range(generations):
                 algo.advance()
-            algo.flush()
-        return (time.perf_counter() - t0) / generations, (algo.steps - steps0) / generations
+            seconds = time.perf_counter() - t0
+            steps = algo.steps - steps0
+            episodes = sum(episode_seconds)
+            algo.flush()   # once a run: not part of a generation's cost
+        return seconds / generations, steps / generations, episodes / generations
     finally:
         evaluator.close()
 
@@ -79,13 +94,14 @@ def main():
         cfg = configuration.load(ini)
         starts = [("initial", None)] + ([("trained", TRAINED)] if os.path.exists(TRAINED) else [])
         for label, trained in starts:
-            serial, steps = seconds_per_generation(cfg, 1, generations, trained)
-            parallel, _ = seconds_per_generation(cfg, 2, generations, trained)
-            overhead = max(parallel - serial / 2, 0.0)
+            serial, steps, serial_episodes = seconds_per_generation(cfg, 1, generations, trained)
+            parallel, _, episodes = seconds_per_generation(cfg, 2, generations, trained)
+            overhead = max(parallel - episodes / 2, 0.0)
             print(f"{folder:8s} {label:8s} {steps:9.0f} steps/gen {serial:7.3f} s/gen serial, "
                   f"{parallel:7.3f} s/gen with 2 workers: efficiency {serial / parallel:4.2f} "
-                  f"(target >= 1.8), parallel overhead {100 * overhead / parallel:4.1f}% of a "
-                  f"generation (target < 5%)", flush=True)
+                  f"(target >= 1.8); episodes {episodes / serial_episodes:4.2f}x as long as serially; "
+                  f"parallel overhead {100 * overhead / parallel:4.1f}% of a generation "
+                  f"(target < 5%)", flush=True)
 
 
 if __name__ == "__main__":
