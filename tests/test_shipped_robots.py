@@ -22,6 +22,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xhopper", "hopper.ini", 1),
     ("xhalfcheetah", "halfcheetah.ini", 1),
     ("xant", "ant.ini", 1),
+    ("xwalker", "walker.ini", 1),
 ]
 
 
