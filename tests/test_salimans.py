@@ -126,3 +126,20 @@ def test_fractional_budget_is_respected(tmp_path):
     assert algo.budget == 5000 and algo.generation_count == 6 and algo.steps == 5400
     saved = np.load(tmp_path / "statS2.npy").reshape(-1, 6)
     assert saved.shape == (6, 6) and saved[-1, 0] == 5400
+
+
+def test_overlapped_post_evaluation_reports_what_an_immediate_one_would(tmp_path):
+    """run() post-evaluates generation t with generation t+1's jobs; its rows must equal
+    those of generations whose post-evaluation runs at once (run_one_generation)."""
+    overlapped = Salimans(QuadraticPolicy(5), make_config(maxmsteps=0.001), seed=3,
+                          outdir=str(tmp_path))
+    overlapped.run()
+    immediate = Salimans(QuadraticPolicy(5), make_config(), seed=3, outdir=str(tmp_path))
+    immediate.start()
+    rows = [immediate.run_one_generation()[0] for _ in range(overlapped.generation_count)]
+    assert overlapped.generation_count >= 3
+    assert np.array_equal(np.array(overlapped.stats), np.array(rows))
+    assert np.array_equal(overlapped.theta, immediate.theta)
+    # the post-evaluation of generation t ran first among generation t+1's evaluations
+    seeds = [seed for _, _, seed in overlapped.policy.seeds]
+    assert seeds[7] == 3 + 100000 and seeds[8] != 3 + 100000
