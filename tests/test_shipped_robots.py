@@ -23,6 +23,7 @@ SHIPPED = [                      # folder, .ini for -t, seed
     ("xhalfcheetah", "halfcheetah.ini", 1),
     ("xant", "ant.ini", 1),
     ("xwalker", "walker.ini", 1),
+    ("xhumanoid", "humanoid.ini", 1),
 ]
 
 
