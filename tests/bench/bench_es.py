@@ -7,6 +7,8 @@ generations), so other programs on the machine do not inflate it.
 
     python3 tests/bench/bench_es.py
 """
+import contextlib
+import io
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # CPU time of one thread, like the episodes
@@ -33,7 +35,8 @@ def per_generation_ms(nparams, pairs=20, generations=10):
         best = float("inf")
         for _ in range(generations):
             t0 = time.process_time()
-            algo.advance()
+            with contextlib.redirect_stdout(io.StringIO()):   # its generation lines
+                algo.advance()
             algo.save_checkpoint()
             best = min(best, time.process_time() - t0)
     return best * 1000
