@@ -173,6 +173,8 @@ def dispatch(jobs, workers, give, returned):
     returned(busy workers) waits for one batch back. A worker holds up to two batches,
     so it never waits for the master between them; a long job's batch fills both of its
     places. Results come back in job order."""
+    if not jobs:
+        return []
     results = [None] * len(jobs)
     batches = Batches(jobs, workers)
     held = [collections.deque() for _ in range(workers)]   # places taken, per batch held

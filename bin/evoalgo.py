@@ -50,6 +50,7 @@ class EvoAlgo:
         self.queued = None          # the candidate queued by this generation's post_evaluate
         self.pending = None         # (generation, candidate or None, figures) awaiting its report
         self.last, self.reported = {}, 0   # figures and number of the last reported generation
+        self.last_line = ""
 
     # --- evaluation --------------------------------------------------------------------
     def begin_generation(self, centroid=None, sigma=0.0, noise=None, pairs=0):

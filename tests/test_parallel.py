@@ -89,3 +89,9 @@ def test_batches_send_the_long_job_alone_first_then_shrink():
     results = dispatch(jobs, 2, lambda w, batch: given.append((w, batch)),
                        lambda busy: (given[0][0], [(i, -i) for i, _ in given.pop(0)[1]]))
     assert results == [-i for i in range(41)]
+
+
+def test_dispatch_of_no_jobs_returns_nothing():
+    sys.path.insert(0, BIN)
+    from evaluation import dispatch
+    assert dispatch([], 2, None, None) == []
