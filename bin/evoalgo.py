@@ -25,9 +25,6 @@ from errors import UsageError
 from evaluation import Context, Job, SerialEvaluator
 
 NO_FITNESS = -999999999.0
-CHECKPOINT_KEYS = {"algorithm", "nparams", "generation", "steps", "runtime", "bestfit", "bestgfit",
-                   "bestsol", "bestgsol", "stats", "last", "reported", "pending_generation",
-                   "pending_figures", "pending_params"}
 
 
 class EvoAlgo:
@@ -235,28 +232,27 @@ class EvoAlgo:
             raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
         if int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0:
             return False   # that run is complete: start a new one
-        missing = CHECKPOINT_KEYS - set(ckpt)
-        if missing:
-            raise UsageError(f"the checkpoint {path} lacks {', '.join(sorted(missing))} (an older "
-                             f"version wrote it?); delete it to start afresh")
-        if str(ckpt["algorithm"]) != self.name or int(ckpt["nparams"]) != self.policy.nparams:
-            raise UsageError(f"the checkpoint {path} is from another algorithm or network "
-                             f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); delete it "
-                             f"to start afresh")
-        self.generation_count = int(ckpt["generation"])
-        self.steps = int(ckpt["steps"])
-        self.elapsed_before = float(ckpt["runtime"])
-        self.bestfit, self.bestgfit = float(ckpt["bestfit"]), float(ckpt["bestgfit"])
-        self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
-        self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
-        self.stats = [row for row in ckpt["stats"]]
-        self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
-        if int(ckpt["pending_generation"]):
-            params = ckpt["pending_params"]
-            self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
-                            json.loads(str(ckpt["pending_figures"])))
-        self.policy.set_normalization_state(ckpt)
-        self.set_state(ckpt)
+        try:
+            if str(ckpt["algorithm"]) != self.name or int(ckpt["nparams"]) != self.policy.nparams:
+                raise UsageError(f"the checkpoint {path} is from another algorithm or network "
+                                 f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); "
+                                 f"delete it to start afresh")
+            self.generation_count = int(ckpt["generation"])
+            self.steps = int(ckpt["steps"])
+            self.elapsed_before = float(ckpt["runtime"])
+            self.bestfit, self.bestgfit = float(ckpt["bestfit"]), float(ckpt["bestgfit"])
+            self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
+            self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
+            self.stats = [row for row in ckpt["stats"]]
+            self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
+            if int(ckpt["pending_generation"]):
+                params = ckpt["pending_params"]
+                self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
+                                json.loads(str(ckpt["pending_figures"])))
+            self.policy.set_normalization_state(ckpt)
+            self.set_state(ckpt)
+        except KeyError as err:   # e.g. written by an older version of es.py
+            raise UsageError(f"the checkpoint {path} lacks {err}; delete it to start afresh") from None
         print(f"Resuming seed {self.seed} after generation {self.generation_count} from {path} "
               f"(delete it to start afresh)")
         return True

@@ -70,3 +70,14 @@ def test_policy_file_that_is_not_a_genotype(workdir):
     with open(f"{workdir}/junk.npy", "w") as f:
         f.write("not numpy")
     assert_clean_error(run_es(["-f", "test.ini", "-t", "junk.npy"], workdir), "junk.npy")
+
+
+def test_unfinished_checkpoint_without_the_queued_post_evaluation(workdir):
+    """A checkpoint of an older es.py (no pending_* entries) cannot be resumed: say so."""
+    write_ini(workdir, CARTPOLE)
+    np.savez(f"{workdir}/checkpointS1.npz", algorithm=np.array("Salimans"), nparams=np.int64(23),
+             generation=np.int64(1), steps=np.int64(10), runtime=np.float64(1.0),
+             bestfit=np.float64(9.0), bestgfit=np.float64(9.0), bestsol=np.zeros(23),
+             bestgsol=np.zeros(23), stats=np.zeros((1, 6)))
+    assert_clean_error(run_es(["-f", "test.ini", "-s", "1"], workdir), "checkpointS1.npz",
+                       "lacks", "delete it")

@@ -74,16 +74,22 @@ EVO_INLINE v4d dot4(const double* w0, const double* w1, const double* w2, const 
     return r;
 }
 
-// net[r] += W[r, :] . x for r < rows (W row-major, rows x cols). A last group of fewer
-// than four rows repeats its first row in the unused lanes, so all rows share dot4's order.
+// W[r..r+m) . x for the group of m = min(4, rows - r) rows starting at row r (W row-major,
+// rows x cols). A last group of fewer than four rows repeats its first row in the unused
+// lanes, so all rows share dot4's order.
+EVO_INLINE v4d rowGroupDot(const double* w, int r, int m, int cols, const double* x) {
+    const double* w0 = w + static_cast<long>(r) * cols;
+    const double* w1 = m > 1 ? w0 + cols : w0;
+    const double* w2 = m > 2 ? w1 + cols : w0;
+    const double* w3 = m > 3 ? w2 + cols : w0;
+    return dot4(w0, w1, w2, w3, x, cols);
+}
+
+// net[r] += W[r, :] . x for r < rows.
 EVO_INLINE void matvecAdd(const double* w, const double* x, int rows, int cols, double* net) {
     for (int r = 0; r < rows; r += 4) {
         const int m = rows - r < 4 ? rows - r : 4;
-        const double* w0 = w + static_cast<long>(r) * cols;
-        const double* w1 = m > 1 ? w0 + cols : w0;
-        const double* w2 = m > 2 ? w1 + cols : w0;
-        const double* w3 = m > 3 ? w2 + cols : w0;
-        const v4d d = dot4(w0, w1, w2, w3, x, cols);
+        const v4d d = rowGroupDot(w, r, m, cols, x);
         if (m == 4) store4(net + r, load4(net + r) + d);
         else storePart(net + r, loadPart(net + r, m) + d, m);
     }
@@ -183,12 +189,8 @@ EVO_INLINE void denseLayer(const double* w, const double* bias, const double* x,
                            int cols, int code, double* y) {
     for (int r = 0; r < rows; r += 4) {
         const int m = rows - r < 4 ? rows - r : 4;
-        const double* w0 = w + static_cast<long>(r) * cols;
-        const double* w1 = m > 1 ? w0 + cols : w0;
-        const double* w2 = m > 2 ? w1 + cols : w0;
-        const double* w3 = m > 3 ? w2 + cols : w0;
         const v4d b = !bias ? splat(0.0) : m == 4 ? load4(bias + r) : loadPart(bias + r, m);
-        const v4d v = activation(code, b + dot4(w0, w1, w2, w3, x, cols));
+        const v4d v = activation(code, b + rowGroupDot(w, r, m, cols, x));
         if (m == 4) store4(y + r, v);
         else storePart(y + r, v, m);
     }

@@ -4,7 +4,8 @@ For the xhopper and xdpole settings, a few OpenAI-ES generations are run with on
 process and with two workers (same seed, so the same episodes); the script prints the
 seconds per generation, the efficiency (target >= 1.8) and the overhead of the parallel
 machinery: the time the two workers are not running episodes (a generation's time minus
-half the episodes' time, as the workers measure it), as a share of a generation. When
+half the episodes' time, as the workers measure it), as a share of a generation; and the
+CPU time the master process spends per generation with two workers. When
 the efficiency falls short with a small overhead, the episodes themselves ran slower in
 two processes at once (shared caches and memory), which the machinery cannot change.
 
@@ -70,16 +71,18 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
         algo.started = time.time()
         with contextlib.redirect_stdout(io.StringIO()):
             algo.run_one_generation()              # warm-up (worker start, first episodes)
-            t0 = time.perf_counter()
+            t0, cpu0 = time.perf_counter(), time.process_time()
             steps0 = algo.steps
             episode_seconds.clear()
             for _ in range(generations):
                 algo.advance()
             seconds = time.perf_counter() - t0
+            master = time.process_time() - cpu0     # this process: all of it with workers = 1
             steps = algo.steps - steps0
             episodes = sum(episode_seconds)
             algo.flush()   # once a run: not part of a generation's cost
-        return seconds / generations, steps / generations, episodes / generations
+        return seconds / generations, steps / generations, episodes / generations, \
+            master / generations
     finally:
         evaluator.close()
 
@@ -94,14 +97,14 @@ def main():
         cfg = configuration.load(ini)
         starts = [("initial", None)] + ([("trained", TRAINED)] if os.path.exists(TRAINED) else [])
         for label, trained in starts:
-            serial, steps, serial_episodes = seconds_per_generation(cfg, 1, generations, trained)
-            parallel, _, episodes = seconds_per_generation(cfg, 2, generations, trained)
+            serial, steps, serial_episodes, _ = seconds_per_generation(cfg, 1, generations, trained)
+            parallel, _, episodes, master = seconds_per_generation(cfg, 2, generations, trained)
             overhead = max(parallel - episodes / 2, 0.0)
             print(f"{folder:8s} {label:8s} {steps:9.0f} steps/gen {serial:7.3f} s/gen serial, "
                   f"{parallel:7.3f} s/gen with 2 workers: efficiency {serial / parallel:4.2f} "
                   f"(target >= 1.8); episodes {episodes / serial_episodes:4.2f}x as long as serially; "
                   f"parallel overhead {100 * overhead / parallel:4.1f}% of a generation "
-                  f"(target < 5%)", flush=True)
+                  f"(target < 5%); master CPU {1000 * master:.1f} ms/gen", flush=True)
 
 
 if __name__ == "__main__":
