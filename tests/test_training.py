@@ -47,12 +47,12 @@ clip = 1
 
 
 def test_cartpole_reaches_maximum_fitness(workdir):
-    write_ini(workdir, CARTPOLE.format(budget=0.6))   # seed 11: 500 after 0.55 M steps
-    result = run_es(["-f", "test.ini", "-s", "11"], workdir)
+    write_ini(workdir, CARTPOLE.format(budget=0.3))   # seed 1: 500 after 0.21 M steps
+    result = run_es(["-f", "test.ini", "-s", "1"], workdir)
     assert result.returncode == 0, result.stderr
-    assert fit_value(workdir, 11, "bestgfit") == 500.0
-    stats = np.load(os.path.join(workdir, "statS11.npy")).reshape(-1, 6)
-    assert stats[-1, 0] >= 600000 and np.all(np.diff(stats[:, 0]) > 0)   # steps column grows
+    assert fit_value(workdir, 1, "bestgfit") == 500.0
+    stats = np.load(os.path.join(workdir, "statS1.npy")).reshape(-1, 6)
+    assert stats[-1, 0] >= 300000 and np.all(np.diff(stats[:, 0]) > 0)   # steps column grows
     assert np.all(np.diff(stats[:, 2]) >= 0)                              # bestgfit never drops
 
 

@@ -186,12 +186,10 @@ void Evonet::setNormalization(double* vec) { normvec_ = vec; }
 
 void Evonet::seed(uint64_t s) {
     rng_.seed(s);
-    gauss_.reset();  // drop a cached second Gaussian, so a seed fully defines what follows
 }
 
 void Evonet::initWeights() {
     if (!genotype_) throw std::logic_error("initWeights: no genotype buffer registered");
-    std::uniform_real_distribution<double> uniform(-wrange_, wrange_);
     const int nblocks = hetero_ ? nnets_ : 1;
     for (int n = 0; n < nblocks; ++n) {
         double* p = genotype_ + static_cast<long>(n) * nsingle_;
@@ -201,9 +199,9 @@ void Evonet::initWeights() {
             double* w = p + blk.offset;
             const int count = blk.rows * blk.rowLen;
             if (wInit_ == 0) {
-                for (int i = 0; i < count; ++i) w[i] = gauss_(rng_) * blk.xavierStd;
+                for (int i = 0; i < count; ++i) w[i] = rng_.gaussian() * blk.xavierStd;
             } else if (wInit_ == 2) {
-                for (int i = 0; i < count; ++i) w[i] = uniform(rng_);
+                for (int i = 0; i < count; ++i) w[i] = rng_.uniform(-wrange_, wrange_);
             } else {
                 // Each row (a receiver's incoming weights; for LSTM one gate of a
                 // receiver) gets L2 norm 1, or 0.01 in the last block for linear outputs.
@@ -212,7 +210,7 @@ void Evonet::initWeights() {
                     double* row = w + static_cast<long>(r) * blk.rowLen;
                     double ss = 0.0;
                     for (int i = 0; i < blk.rowLen; ++i) {
-                        row[i] = gauss_(rng_);
+                        row[i] = rng_.gaussian();
                         ss += row[i] * row[i];
                     }
                     const double scale = ss > 0.0 ? target / std::sqrt(ss) : 0.0;
@@ -332,8 +330,8 @@ EVO_INLINE void Evonet::writeActions(const double* p, const double* a, float* y)
                 if (bins[j] > bins[best]) best = j;
             v = low_ + static_cast<double>(best) / (nbins_ - 1) * (high_ - low_);
         }
-        if (randAct_ == 1) v += gauss_(rng_) * randActR_;
-        else if (randAct_ == 2) v += gauss_(rng_) * std::exp(p[offLogstd_ + k]);
+        if (randAct_ == 1) v += rng_.gaussian() * randActR_;
+        else if (randAct_ == 2) v += rng_.gaussian() * std::exp(p[offLogstd_ + k]);
         y[k] = static_cast<float>(v);
     }
 }

@@ -2,12 +2,10 @@
 // PUBLIC INTERFACE FIXED (other modules compile against it); private members are free.
 #pragma once
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
-#include "mt64.h"
-#include "polar_normal.h"
+#include "rng.h"
 
 namespace evo {
 
@@ -98,8 +96,7 @@ private:
     double count_;
     std::vector<double> sum_, sumsq_, mean_, std_;
 
-    Mt64 rng_;                       // std::mt19937_64's numbers, refilled faster
-    PolarNormal gauss_;              // std::normal_distribution<double>'s numbers, inlined
+    Rng rng_;                        // initial weights and action noise
 
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.

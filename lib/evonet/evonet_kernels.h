@@ -96,10 +96,11 @@ EVO_INLINE void matvecAdd(const double* w, const double* x, int rows, int cols, 
 }
 
 // exp(x) per lane: x = k ln2 + r with |r| <= ln2/2 (Cody-Waite split of ln2; k by the
-// 1.5*2^52 rounding trick), exp(r) by the degree-12 Taylor polynomial evaluated in
-// Estrin's scheme (truncation error below 3e-16 relative), times 2^k built in the
-// exponent bits. Arguments are clamped to [-708, 708], where the result is still a
-// normal double; beyond, logistic and tanh give the same values to far below 1e-300.
+// 1.5*2^52 rounding trick), exp(r) by the degree-11 minimax polynomial of fit_exp.py
+// (relative error 3e-18) evaluated in Estrin's scheme, times 2^k built in the exponent
+// bits. Over [-40, 40] the result is within 4.2e-16 of exp (mean 7.6e-17). Arguments
+// are clamped to [-708, 708], where the result is still a normal double; beyond,
+// logistic and tanh give the same values to far below 1e-300.
 EVO_INLINE v4d expClamped(v4d x) {
     const v4d lo = splat(-708.0), hi = splat(708.0);
     const double kShift = 6755399441055744.0;          // 1.5 * 2^52
@@ -109,15 +110,15 @@ EVO_INLINE v4d expClamped(v4d x) {
     const v4d k = kd - kShift;
     const v4d r = (x - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
     const v4d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    const v4d q0 = 1.0 + r, q1 = 0.5 + r * (1.0 / 6.0);
-    const v4d q2 = (1.0 / 24.0) + r * (1.0 / 120.0), q3 = (1.0 / 720.0) + r * (1.0 / 5040.0);
-    const v4d q4 = (1.0 / 40320.0) + r * (1.0 / 362880.0);
-    const v4d q5 = (1.0 / 3628800.0) + r * (1.0 / 39916800.0);
+    const v4d q0 = 1.0 + r, q1 = 0.5000000000000018 + r * 0.1666666666666617;
+    const v4d q2 = 0.04166666666649277 + r * 0.00833333333355927;
+    const v4d q3 = 0.0013888888951223987 + r * 0.00019841269432679237;
+    const v4d q4 = 2.4801486521427463e-05 + r * 2.7557622530872255e-06;
+    const v4d q5 = 2.7632293279459877e-07 + r * 2.4994304884817207e-08;
     const v4d s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
-    const v4d t0 = s0 + s1 * r4, t1 = s2 + r4 * (1.0 / 479001600.0);
     v4i bits = (v4i)kd;
     bits = (bits << 52) + (int64_t(1023) << 52);        // (k + 1023) << 52 = 2^k
-    return (t0 + t1 * r8) * (v4d)bits;
+    return ((s0 + s1 * r4) + s2 * r8) * (v4d)bits;
 }
 
 EVO_INLINE v4d logistic(v4d a) { return 1.0 / (1.0 + expClamped(-a)); }

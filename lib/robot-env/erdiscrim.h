@@ -19,7 +19,7 @@ public:
     static constexpr double kNearDistance = 27.5 + 12.5 + 60.0;  // mm between centres
 
     ErDiscrim();
-    void seed(uint64_t s) { rng_.seed_with(s); }
+    void seed(uint64_t s) { rng_.seed(s); }
     TaskBuffers& buffers() { return buf_; }
 
     void reset();
@@ -39,7 +39,7 @@ private:
     World world_;
     int cylinder_;
     std::vector<Robot> robots_;
-    Rng rng_;
+    evo::Rng rng_;
     TaskBuffers buf_;
     bool done_ = false;
 };

@@ -1,6 +1,9 @@
-// A task's own random numbers: a seeded MT19937-64 (lib/common/mt64.h) with portable uniform and
-// Gaussian draws (written out here rather than taken from <random>'s distributions,
-// whose algorithms differ between standard libraries).
+// The random numbers of a network or a task: a seeded MT19937-64 (mt64.h) with uniform
+// and Gaussian draws written out here rather than taken from <random>'s distributions,
+// whose algorithms differ between standard libraries: a seed gives the same numbers
+// whatever the compiler. The Gaussian is a ziggurat, one 64-bit draw per number almost
+// always; it replaced the polar method in the network, whose logarithm, square root and
+// rejected pairs were a twentieth of an ErDiscrim step.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -8,7 +11,7 @@
 
 #include "mt64.h"
 
-namespace robotenv {
+namespace evo {
 
 // Layer boundaries of the ziggurat for the standard normal (Marsaglia & Tsang, 128
 // layers): computed once, read-only afterwards.
@@ -35,8 +38,8 @@ struct ZigguratTables {
 
 class Rng {
 public:
-    explicit Rng(uint64_t seed = 0) : zig_(ZigguratTables::get()) { seed_with(seed); }
-    void seed_with(uint64_t seed) { engine_.seed(seed); }
+    explicit Rng(uint64_t seed = 0) : zig_(ZigguratTables::get()) { this->seed(seed); }
+    void seed(uint64_t seed) { engine_.seed(seed); }
 
     // uniform in [0, 1) with 53 random bits
     double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
@@ -76,8 +79,8 @@ private:
         return ZigguratTables::kTail + a;
     }
 
-    evo::Mt64 engine_;  // std::mt19937_64's numbers, refilled faster
+    Mt64 engine_;  // std::mt19937_64's numbers, refilled faster
     const ZigguratTables& zig_;
 };
 
-}  // namespace robotenv
+}  // namespace evo
