@@ -84,12 +84,18 @@ inline double response(const IrClassConstants& k, const ClassCurves& f, double r
 
 void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
                      double obj_radius, double gap, double bearing, double out[8]) {
+    add_ir_response(c, body_radius, cls, obj_radius, gap, bearing, std::cos(bearing),
+                    std::sin(bearing), out);
+}
+
+void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
+                     double obj_radius, double gap, double bearing, double cb, double sb,
+                     double out[8]) {
     const IrClassConstants& k = c.object[cls];
     const Derived& d = derived(c);
     if (gap >= d.reach[cls]) return;  // the sensed gap is never shorter than the body gap
     const ClassCurves& f = d.curves[cls];
     const double rs = k.mount * body_radius;
-    const double cb = std::cos(bearing), sb = std::sin(bearing);
     if (cls == kIrWall) {
         for (int s = 0; s < 8; ++s) {
             const double off = wrap_angle_pi(c.sensor_angle[s] - bearing);
@@ -116,13 +122,30 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
     }
 }
 
+namespace {
+// The response to an object in direction (dx, dy) from the robot's centre, at `dist` > 0
+// along it: the bearing's cosine and sine are that direction rotated by -theta.
+void add_seen(const Robot& me, const IrRobotConstants& c, IrClass cls, double obj_radius,
+              double gap, double dx, double dy, double dist, double out[8]) {
+    const double bearing = std::atan2(dy, dx) - me.theta;
+    if (!(dist > 0.0)) {  // the robot's centre on the object: no direction to rotate
+        add_ir_response(c, me.radius, cls, obj_radius, gap, bearing, out);
+        return;
+    }
+    const double ux = dx / dist, uy = dy / dist;
+    add_ir_response(c, me.radius, cls, obj_radius, gap, bearing,
+                    ux * me.cos_theta + uy * me.sin_theta, uy * me.cos_theta - ux * me.sin_theta,
+                    out);
+}
+}  // namespace
+
 void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8]) {
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;
     const double* reach = derived(c).reach;
     for (const Object& o : world.objects) {
-        double dx, dy, gap, radius = 0.0;
+        double dx, dy, dist, radius = 0.0;
         IrClass cls;
         if (o.shape == Shape::Wall) {
             // a wall whose bounding box is beyond reach needs no closest point
@@ -133,27 +156,28 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
             dx = p.x - me.x;
             dy = p.y - me.y;
-            gap = std::sqrt(dx * dx + dy * dy) - me.radius;
             cls = kIrWall;
         } else if (o.shape == Shape::Cylinder || o.shape == Shape::SmallCylinder) {
             dx = o.x - me.x;
             dy = o.y - me.y;
             radius = o.radius;
-            gap = std::sqrt(dx * dx + dy * dy) - me.radius - radius;
             cls = o.shape == Shape::Cylinder ? kIrCylinder : kIrSmallCylinder;
         } else {
             continue;  // light bulbs are not seen by the proximity sensors
         }
-        if (gap >= reach[cls]) continue;  // skip the bearing's atan2 for far objects
-        add_ir_response(c, me.radius, cls, radius, gap, std::atan2(dy, dx) - me.theta, out);
+        dist = std::sqrt(dx * dx + dy * dy);
+        const double gap = dist - me.radius - radius;
+        if (gap >= reach[cls]) continue;  // skip the bearing for far objects
+        add_seen(me, c, cls, radius, gap, dx, dy, dist, out);
     }
     for (size_t j = 0; j < robots.size(); ++j) {
         if (static_cast<int>(j) == index) continue;
         const Robot& o = robots[j];
         const double dx = o.x - me.x, dy = o.y - me.y;
-        const double gap = std::sqrt(dx * dx + dy * dy) - me.radius - o.radius;
+        const double dist = std::sqrt(dx * dx + dy * dy);
+        const double gap = dist - me.radius - o.radius;
         if (gap >= reach[kIrCylinder]) continue;
-        add_ir_response(c, me.radius, kIrCylinder, o.radius, gap, std::atan2(dy, dx) - me.theta, out);
+        add_seen(me, c, kIrCylinder, o.radius, gap, dx, dy, dist, out);
     }
     for (int s = 0; s < 8; ++s) out[s] = std::min(out[s], 1.0);
 }

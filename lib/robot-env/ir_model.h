@@ -19,6 +19,11 @@ const IrRobotConstants& ir_constants(Model m);
 // bearing is that of the centre and obj_radius its radius. Not capped.
 void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
                      double obj_radius, double gap, double bearing, double out[8]);
+// The same, given also the bearing's cosine and sine (infrared() has them from the
+// robot's kept heading, without a sincos).
+void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
+                     double obj_radius, double gap, double bearing, double cos_bearing,
+                     double sin_bearing, double out[8]);
 
 // Activations of robot `index`'s sensors: every wall, cylinder and other robot (seen as
 // a large cylinder) summed, each sensor capped at 1.

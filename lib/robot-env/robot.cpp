@@ -1,8 +1,6 @@
 #include "robot.h"
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
 namespace robotenv {
 
@@ -27,6 +25,8 @@ void Robot::place(double x_, double y_, double theta_) {
     x = x_;
     y = y_;
     theta = wrap_angle_2pi(theta_);
+    cos_theta = std::cos(theta);
+    sin_theta = std::sin(theta);
 }
 
 // Both wraps first try the one-period cases without fmod: fmod of a value less than
@@ -69,55 +69,36 @@ WheelSteps wheel_steps(const Robot& r, double a0, double a1) {
     return {s, s * (1.0 - 4.0 * (d - 0.5))};
 }
 
-namespace {
-// sin and cos of a, taken from the robot's kept end angle of the previous turn when a is
-// that angle to the bit (then they are exactly what sin and cos would give).
-void turn_sin_cos(const Robot& r, double a, double& s, double& c) {
-    uint64_t ua, uk;
-    std::memcpy(&ua, &a, sizeof ua);
-    std::memcpy(&uk, &r.turn_angle, sizeof uk);
-    if (ua == uk) {
-        s = r.turn_sin;
-        c = r.turn_cos;
-    } else {
-        s = std::sin(a);
-        c = std::cos(a);
-    }
-}
-
-// Moves the robot by radius * ((cos, sin)(end) - (cos, sin)(start)) and keeps end's.
-void turn(Robot& r, double radius, double start, double end) {
-    double s0, c0;
-    turn_sin_cos(r, start, s0, c0);
-    const double s1 = std::sin(end), c1 = std::cos(end);
-    r.x += radius * (c1 - c0);
-    r.y += radius * (s1 - s0);
-    r.turn_angle = end;
-    r.turn_sin = s1;
-    r.turn_cos = c1;
-}
-}  // namespace
-
+// The wheels turn the robot by omega about a centre on the axle line, `radius` from the
+// robot's centre (on the left for a left turn): the centre is at the robot's position
+// minus radius * (cos, sin)(theta - pi/2) for a left turn, and moves along that circle.
+// With cos(theta - pi/2) = sin(theta) and sin(theta - pi/2) = -cos(theta) the move needs
+// only the sin and cos of the new heading.
 void arc_move(Robot& r, WheelSteps w) {
-    const double vl = w.left, vr = w.right, half_pi = kPi / 2.0;
+    const double vl = w.left, vr = w.right;
     if (std::fabs(vl - vr) < 1e-5) {
-        r.x += vr * std::cos(r.theta);
-        r.y += vr * std::sin(r.theta);
+        r.x += vr * r.cos_theta;
+        r.y += vr * r.sin_theta;
         return;
     }
-    double theta_new;
-    if (vl < vr) {  // turning left around a centre on the left
+    double theta_new, radius, side;  // side: +1 turning left, -1 turning right
+    if (vl < vr) {
         const double omega = (vr - vl) / r.axle;
         theta_new = r.theta + omega;
-        const double radius = vl / omega + r.axle / 2.0;
-        turn(r, radius, r.theta - half_pi, theta_new - half_pi);
-    } else {        // turning right
+        radius = vl / omega + r.axle / 2.0;
+        side = 1.0;
+    } else {
         const double omega = (vl - vr) / r.axle;
         theta_new = r.theta - omega;
-        const double radius = vr / omega + r.axle / 2.0;
-        turn(r, radius, r.theta + half_pi, theta_new + half_pi);
+        radius = vr / omega + r.axle / 2.0;
+        side = -1.0;
     }
+    const double s1 = std::sin(theta_new), c1 = std::cos(theta_new);
+    r.x += side * radius * (s1 - r.sin_theta);
+    r.y -= side * radius * (c1 - r.cos_theta);
     r.theta = wrap_angle_2pi(theta_new);
+    r.cos_theta = c1;
+    r.sin_theta = s1;
 }
 
 namespace {
@@ -169,14 +150,10 @@ int collision(const World& world, const std::vector<Robot>& robots, int index) {
 
 int move_robot(const World& world, std::vector<Robot>& robots, int index, double a0, double a1) {
     Robot& r = robots[index];
-    const double x0 = r.x, y0 = r.y, theta0 = r.theta;
+    const Robot before = r;
     arc_move(r, wheel_steps(r, a0, a1));
     const int hit = collision(world, robots, index);
-    if (hit != 0) {
-        r.x = x0;
-        r.y = y0;
-        r.theta = theta0;
-    }
+    if (hit != 0) r = before;
     return hit;
 }
 

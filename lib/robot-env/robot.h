@@ -1,7 +1,6 @@
 // Robots: the three body models, a robot's pose, motor commands, exact arc
 // kinematics over one control step and collisions (which undo the move).
 #pragma once
-#include <limits>
 #include <vector>
 
 #include "world.h"
@@ -28,10 +27,9 @@ struct Robot {
     double x = 0.0, y = 0.0, theta = 0.0;  // mm, rad in [0, 2pi)
     int motor_mode = 0;                    // 0: one command per wheel; 1: speed + steering
     double red = 0.0, green = 0.0, blue = 0.0;
-    // sin and cos of the last turn's end angle (theta -+ pi/2), kept by arc_move: the next
-    // turn starts from that angle, so its sincos is not computed twice. NaN: nothing kept.
-    double turn_angle = std::numeric_limits<double>::quiet_NaN();
-    double turn_sin = 0.0, turn_cos = 0.0;
+    // cos and sin of theta, kept by place and arc_move: a turn starts from them and the
+    // infrared bearings are rotated by them, so a step needs one sincos.
+    double cos_theta = 1.0, sin_theta = 0.0;
 
     Robot() : Robot(Model::Khepera) {}
     explicit Robot(Model m);
