@@ -65,12 +65,12 @@ def postevaluated(ini, seed, genotype=None):
 
 def test_erdpole_short_run_beats_a_random_network(workdir):
     ini = write_ini(workdir, DPOLE)
-    random_fitness = postevaluated(ini, 1)                     # 27.32 steps balanced
+    random_fitness = postevaluated(ini, 1)                     # 25.38 steps balanced
     assert 10 < random_fitness < 40
 
     result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], workdir)
     assert result.returncode == 0, result.stderr
-    bestgfit = fit_value(workdir, 1, "bestgfit")            # 126.64 after 12 million steps
+    bestgfit = fit_value(workdir, 1, "bestgfit")            # 287.60 after 12 million steps
     assert bestgfit > 4 * random_fitness
     # the saved network gives that figure again on the same 50 episodes
     replayed = postevaluated(ini, 1, os.path.join(workdir, "bestgS1.npy"))
@@ -82,15 +82,15 @@ def test_erdiscrim_robot_ends_near_the_cylinder(workdir):
     random_policy = ex6_discrim.make_discrim_policy(ini, None, seed=1)
     random_results = ex6_discrim.test_episodes(random_policy, 1)
     assert len(random_results) == 20
-    assert ex6_discrim.near_fraction(random_results) <= 0.1            # 1 of 20
+    assert ex6_discrim.near_fraction(random_results) <= 0.1            # 0 of 20
 
     genotype = ex6_discrim.evolve(ini, 1, workdir)
     policy = ex6_discrim.make_discrim_policy(ini, genotype)
     results = ex6_discrim.test_episodes(policy, 1)
-    assert ex6_discrim.near_fraction(results) > 0.5                    # 12 of 20
+    assert ex6_discrim.near_fraction(results) > 0.5                    # 20 of 20
     # the step-by-step replay sees the post-evaluation's episodes: same mean return
     returns = [total for total, _, _ in results]
-    assert round(float(np.mean(returns)), 2) == fit_value(workdir, 1, "bestgfit")   # 233.05
+    assert round(float(np.mean(returns)), 2) == fit_value(workdir, 1, "bestgfit")   # 377.05
     # ending near means being rewarded on the last step, unless that step collided
     for total, steps, distance in results:
         assert 0 <= total <= steps <= 500 and distance > 40.0 - 1e-9   # never inside the cylinder

@@ -1,7 +1,11 @@
 """Every robot shipped in an experiment folder replays to its recorded post-evaluated fitness.
 
 The table names, per folder, the .ini a user replays with and the seed of the shipped
-run; `-t` uses the post-evaluation episodes (seed + 100000), so the replay repeats them.
+run; `-t` uses the post-evaluation episodes (seed + 100000), so the replay repeats them
+and gives the post-evaluated fitness of S<seed>.fit, as long as the network draws its
+action noise the same way. Commit ce5c76d changed that draw (a ziggurat instead of the
+polar method): the robots with action noise now meet other noise in those episodes, and
+the last column holds what they replay at since (each folder's README gives both figures).
 """
 import os
 import re
@@ -11,19 +15,19 @@ import pytest
 
 from conftest import ROOT, run_es
 
-SHIPPED = [                      # folder, .ini for -t, seed
-    ("xcartpole", "cartpole.ini", 11),
-    ("xacrobot", "acrobot.ini", 1),
-    ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1),
-    ("xpendulum", "pendulum.ini", 1),
-    ("xbalancebot", "balancebot.ini", 1),
-    ("xdpole", "ErDpole.ini", 1),
-    ("xdiscrim", "ErDiscrim.ini", 1),
-    ("xhopper", "hopper.ini", 1),
-    ("xhalfcheetah", "halfcheetah.ini", 1),
-    ("xant", "ant.ini", 1),
-    ("xwalker", "walker.ini", 1),
-    ("xhumanoid", "humanoid.ini", 1),
+SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as in S<seed>.fit)
+    ("xcartpole", "cartpole.ini", 11, None),
+    ("xacrobot", "acrobot.ini", 1, -127.00),
+    ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1, 95.84),
+    ("xpendulum", "pendulum.ini", 1, None),
+    ("xbalancebot", "balancebot.ini", 1, None),
+    ("xdpole", "ErDpole.ini", 1, None),
+    ("xdiscrim", "ErDiscrim.ini", 1, None),
+    ("xhopper", "hopper.ini", 1, 1244.44),
+    ("xhalfcheetah", "halfcheetah.ini", 1, 106.22),
+    ("xant", "ant.ini", 1, 20.10),
+    ("xwalker", "walker.ini", 1, 330.80),
+    ("xhumanoid", "humanoid.ini", 1, 47.93),
 ]
 
 
@@ -33,16 +37,16 @@ def test_table_lists_every_shipped_robot():
     if not tracked:
         pytest.skip("not a git checkout: cannot tell shipped files from run outputs")
     shipped = {(os.path.dirname(p), int(re.search(r"bestgS(\d+)", p).group(1))) for p in tracked}
-    assert shipped == {(folder, seed) for folder, _, seed in SHIPPED}
+    assert shipped == {(folder, seed) for folder, _, seed, _ in SHIPPED}
 
 
-@pytest.mark.parametrize("folder, ini, seed", SHIPPED)
-def test_shipped_robot_replays_within_5_percent(folder, ini, seed):
+@pytest.mark.parametrize("folder, ini, seed, replay", SHIPPED)
+def test_shipped_robot_replays_within_5_percent(folder, ini, seed, replay):
     path = os.path.join(ROOT, folder)
     if not os.path.exists(os.path.join(path, f"bestgS{seed}.npy")):
         pytest.fail(f"{folder} ships no bestgS{seed}.npy")
     fit = open(os.path.join(path, f"S{seed}.fit")).read()
-    recorded = float(re.search(r"bestgfit (\S+)", fit).group(1))
+    recorded = float(re.search(r"bestgfit (\S+)", fit).group(1)) if replay is None else replay
     result = run_es(["-f", ini, "-s", seed, "-t", f"bestgS{seed}.npy"], path, timeout=900)
     assert result.returncode == 0, result.stderr[-2000:]
     replayed = float(re.search(r"Postevaluation: Average Fitness (\S+)", result.stdout).group(1))
