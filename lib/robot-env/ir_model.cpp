@@ -83,20 +83,14 @@ inline double response(const IrClassConstants& k, const ClassCurves& f, double r
 }  // namespace
 
 void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
-                     double obj_radius, double gap, double bearing, double out[8]) {
-    add_ir_response(c, body_radius, cls, obj_radius, gap, bearing, std::cos(bearing),
-                    std::sin(bearing), out);
-}
-
-void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
-                     double obj_radius, double gap, double bearing, double cb, double sb,
-                     double out[8]) {
+                     double obj_radius, double gap, double cb, double sb, double out[8]) {
     const IrClassConstants& k = c.object[cls];
     const Derived& d = derived(c);
     if (gap >= d.reach[cls]) return;  // the sensed gap is never shorter than the body gap
     const ClassCurves& f = d.curves[cls];
     const double rs = k.mount * body_radius;
     if (cls == kIrWall) {
+        const double bearing = std::atan2(sb, cb);
         for (int s = 0; s < 8; ++s) {
             const double off = wrap_angle_pi(c.sensor_angle[s] - bearing);
             if (std::fabs(off) >= k.aperture) continue;
@@ -109,13 +103,15 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
     const double dc = body_radius + gap + obj_radius;
     const double cx = dc * cb, cy = dc * sb;
     for (int s = 0; s < 8; ++s) {
-        const double phi = c.sensor_angle[s];
         const double vx = cx - rs * d.cos_phi[s], vy = cy - rs * d.sin_phi[s];
         const double dist = std::sqrt(vx * vx + vy * vy);
+        // v in the sensor's frame: along its axis, and to its left
+        const double along = vx * d.cos_phi[s] + vy * d.sin_phi[s];
+        const double left = vy * d.cos_phi[s] - vx * d.sin_phi[s];
         // cheap rejection of sensors facing well away, before the atan2 (with a margin
         // so rounding never rejects a sensor the exact test below would keep)
-        if (vx * d.cos_phi[s] + vy * d.sin_phi[s] < (d.cos_aperture[cls] - 1e-9) * dist) continue;
-        const double off = wrap_angle_pi(std::atan2(vy, vx) - phi);
+        if (along < (d.cos_aperture[cls] - 1e-9) * dist) continue;
+        const double off = std::atan2(left, along);  // in [-pi, pi], no wrap needed
         if (std::fabs(off) >= k.aperture) continue;
         const double seen = dist - obj_radius - (body_radius - rs);
         out[s] += response(k, f, k.range * c.sensitivity[s], seen, off);
@@ -123,19 +119,14 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
 }
 
 namespace {
-// The response to an object in direction (dx, dy) from the robot's centre, at `dist` > 0
-// along it: the bearing's cosine and sine are that direction rotated by -theta.
+// The response to an object in direction (dx, dy) from the robot's centre, `dist` away:
+// the bearing's cosine and sine are that direction rotated by -theta. (At dist 0 the
+// direction is taken as +x, as atan2(0, 0) = 0 would.)
 void add_seen(const Robot& me, const IrRobotConstants& c, IrClass cls, double obj_radius,
               double gap, double dx, double dy, double dist, double out[8]) {
-    const double bearing = std::atan2(dy, dx) - me.theta;
-    if (!(dist > 0.0)) {  // the robot's centre on the object: no direction to rotate
-        add_ir_response(c, me.radius, cls, obj_radius, gap, bearing, out);
-        return;
-    }
-    const double ux = dx / dist, uy = dy / dist;
-    add_ir_response(c, me.radius, cls, obj_radius, gap, bearing,
-                    ux * me.cos_theta + uy * me.sin_theta, uy * me.cos_theta - ux * me.sin_theta,
-                    out);
+    const double ux = dist > 0.0 ? dx / dist : 1.0, uy = dist > 0.0 ? dy / dist : 0.0;
+    add_ir_response(c, me.radius, cls, obj_radius, gap, ux * me.cos_theta + uy * me.sin_theta,
+                    uy * me.cos_theta - ux * me.sin_theta, out);
 }
 }  // namespace
 

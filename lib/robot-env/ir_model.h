@@ -15,15 +15,13 @@ enum IrClass { kIrWall = 0, kIrCylinder = 1, kIrSmallCylinder = 2 };
 const IrRobotConstants& ir_constants(Model m);
 
 // Adds to out[0..7] the response to one object whose nearest point lies `gap` mm from
-// the body, at `bearing` rad from the heading (counter-clockwise). For cylinders the
-// bearing is that of the centre and obj_radius its radius. Not capped.
+// the body, at a bearing from the heading (counter-clockwise) given by its cosine and
+// sine: infrared() has them by rotating the object's direction by the robot's kept
+// heading, without a trigonometric call. For cylinders the bearing is that of the centre
+// and obj_radius its radius. Not capped.
 void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
-                     double obj_radius, double gap, double bearing, double out[8]);
-// The same, given also the bearing's cosine and sine (infrared() has them from the
-// robot's kept heading, without a sincos).
-void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
-                     double obj_radius, double gap, double bearing, double cos_bearing,
-                     double sin_bearing, double out[8]);
+                     double obj_radius, double gap, double cos_bearing, double sin_bearing,
+                     double out[8]);
 
 // Activations of robot `index`'s sensors: every wall, cylinder and other robot (seen as
 // a large cylinder) summed, each sensor capped at 1.

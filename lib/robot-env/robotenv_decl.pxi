@@ -1,6 +1,7 @@
 # Declarations of the C++ robot simulator and the helpers both task modules share:
 # buffer checks and `RobotWorld`, a small world for tests and experiments.
 # Included (not cimported) by ErDiscrim.pyx and ErPredprey.pyx.
+from libc.math cimport cos, sin
 from libc.stdint cimport uint64_t
 from libcpp cimport bool as cbool
 from libcpp.vector cimport vector
@@ -41,7 +42,7 @@ cdef extern from "ir_model.h" namespace "robotenv":
     cdef enum IrClass:
         kIrWall, kIrCylinder, kIrSmallCylinder
     const IrRobotConstants& ir_constants(Model)
-    void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double*)
+    void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double, double*)
     void infrared(const World&, const vector[Robot]&, int, double*)
 
 cdef extern from "sensors.h" namespace "robotenv":
@@ -99,7 +100,8 @@ def ir_response(model, objclass, double gap, double bearing, double obj_radius=0
     cdef double r = {"khepera": 27.5, "epuck": 35.0, "marxbot": 85.0}[model]
     out = np.zeros(8)
     cdef double[::1] o = out
-    add_ir_response(ir_constants(m), r, <IrClass><int>_IR_CLASSES[objclass], obj_radius, gap, bearing, &o[0])
+    add_ir_response(ir_constants(m), r, <IrClass><int>_IR_CLASSES[objclass], obj_radius, gap,
+                    cos(bearing), sin(bearing), &o[0])
     return out
 
 

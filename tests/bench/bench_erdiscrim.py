@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Steps per second of ErDiscrim with the xdiscrim policy (LSTM 8-10-2, tanh outputs,
-action noise 0.01): the per-step Python loop against the compiled run_episode.
+action noise 0.01): the per-step Python loop against the compiled run_episode, for a
+Xavier-initialised network and for the shipped robot (xdiscrim/bestgS1.npy), which
+spends its episodes near the cylinder and so senses more objects per step.
 
     python3 tests/bench/bench_erdiscrim.py [episodes]
 
@@ -20,7 +22,7 @@ import net  # noqa: E402
 REFERENCE_STEPS_PER_S = 400e3
 
 
-def setup(seed):
+def setup(seed, genotype_file=None):
     env = ErDiscrim.PyErProblem()
     obs = np.zeros(env.ninputs, np.float32)
     act = np.zeros(env.noutputs, np.float32)
@@ -36,6 +38,8 @@ def setup(seed):
     n.copyOutput(act)
     n.seed(seed)
     n.initWeights()
+    if genotype_file:
+        genotype[:] = np.load(genotype_file)
     env.seed(seed)
     return env, n, done
 
@@ -76,6 +80,12 @@ def main():
     print(f"  run_episode (C++):    {fast:12,.0f} steps/CPU-s ({fast_wall:,.0f} wall)  "
           f"{s2} steps  {fast / REFERENCE_STEPS_PER_S:.2f}x reference (400k steps/s)")
     print(f"  run_episode / Python loop: {fast / slow:.1f}x")
+    shipped = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "xdiscrim",
+                           "bestgS1.npy")
+    env, n, done = setup(1, shipped)
+    trained, trained_wall, s3 = measure(episodes, lambda: env.run_episode(n, 500)[1])
+    print(f"  run_episode, shipped robot: {trained:10,.0f} steps/CPU-s ({trained_wall:,.0f} wall)  "
+          f"{s3} steps  {trained / REFERENCE_STEPS_PER_S:.2f}x reference")
 
 
 if __name__ == "__main__":
