@@ -21,6 +21,11 @@ import os
 import sys
 
 sys.dont_write_bytecode = True   # keep the bin/ folder clean for students reading it
+# The parallelism is the worker processes: a BLAS thread pool in each of them (and in the
+# master, for the ES step's small matrix products) would only compete with them for the
+# cores and spin between calls. Set before numpy is first imported; a user's value wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 import config as configuration  # noqa: E402
 from errors import UsageError, run_script  # noqa: E402
