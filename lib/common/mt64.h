@@ -32,12 +32,20 @@ public:
 
     result_type operator()() {
         if (next_ >= kWords) refill();
-        uint64_t z = x_[next_++];
-        z ^= (z >> 29) & 0x5555555555555555ULL;  // tempering
+        return temper(x_[next_++]);
+    }
+
+    // The words of the next n outputs, left in place (temper(word) is the output), or
+    // null when fewer than n remain before a refill; skip(k <= n) then takes k of them.
+    // For callers that compute several draws at once and may keep only the first ones.
+    const uint64_t* peek(int n) const { return next_ + n <= kWords ? x_ + next_ : nullptr; }
+    void skip(int k) { next_ += k; }
+
+    static uint64_t temper(uint64_t z) {
+        z ^= (z >> 29) & 0x5555555555555555ULL;
         z ^= (z << 17) & 0x71D67FFFEDA60000ULL;
         z ^= (z << 37) & 0xFFF7EEE000000000ULL;
-        z ^= z >> 43;
-        return z;
+        return z ^ (z >> 43);
     }
 
 private:

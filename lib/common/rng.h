@@ -60,6 +60,28 @@ public:
         }
     }
 
+    // n <= 8 standard normals: the same numbers, from the same draws, as n calls of
+    // gaussian(). The first tests of all n are made at once, on draws peeked from the
+    // engine, in a loop with no branch; the draws that end there up to the first one that
+    // does not are taken, and gaussian() goes on from that one.
+    void gaussians(double* out, int n) {
+        int taken = 0;
+        if (const uint64_t* words = engine_.peek(n)) {
+            bool inside[8];
+            for (int j = 0; j < n; ++j) {
+                const uint64_t bits = Mt64::temper(words[j]);
+                const int i = static_cast<int>(bits & 127);
+                const double x = static_cast<double>(static_cast<int64_t>(bits >> 11)) *
+                                 0x1.0p-53 * zig_.x[i];
+                inside[j] = x < zig_.x[i + 1];
+                out[j] = with_sign(x, (bits & 128) << 56);
+            }
+            while (taken < n && inside[taken]) ++taken;
+            engine_.skip(taken);
+        }
+        for (int j = taken; j < n; ++j) out[j] = gaussian();
+    }
+
 private:
     // x >= 0 with its sign bit xor-ed: the same value as +-1.0 * x, without the branch a
     // random sign would mispredict half the time.

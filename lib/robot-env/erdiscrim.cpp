@@ -51,9 +51,10 @@ double ErDiscrim::step() {
 void ErDiscrim::observe() {
     typedef double v4d __attribute__((vector_size(32)));
     typedef float v4f __attribute__((vector_size(16)));
-    double noisy[8];
+    double noisy[8], noise[8];
     infrared(world_, robots_, 0, noisy);
-    for (int s = 0; s < 8; ++s) noisy[s] += kNoiseStd * rng_.gaussian();
+    rng_.gaussians(noise, 8);
+    for (int s = 0; s < 8; ++s) noisy[s] += kNoiseStd * noise[s];
     const v4d zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
     for (int s = 0; s < 8; s += 4) {
         v4d v;
