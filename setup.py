@@ -10,7 +10,12 @@ from setuptools import Extension, setup
 
 # -O3 lets gcc vectorise the network loops; -ffp-contract=off keeps every
 # multiply-add rounded as written, so results do not depend on FMA support.
-CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-function"]
+# -flto inlines across the C++ files of a module (a task's step into the robot's move
+# and sensors) and -fvisibility=hidden makes the calls inside a module direct: together
+# 4% on an ErDiscrim step, the same numbers to the bit.
+CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-function",
+             "-flto", "-fvisibility=hidden"]
+LINK_FLAGS = ["-O3", "-flto=auto"]
 EVONET = ["lib/evonet/evonet.cpp"]
 INCLUDES = [numpy.get_include(), "lib/evonet", "lib/common"]
 
@@ -19,7 +24,7 @@ def cpp_module(name, pyx, sources):
     """A Cython module compiled together with the C++ files it wraps."""
     return Extension(name, [pyx] + sources, language="c++",
                      include_dirs=INCLUDES + sorted({s.rsplit("/", 1)[0] for s in sources}),
-                     extra_compile_args=CXX_FLAGS,
+                     extra_compile_args=CXX_FLAGS, extra_link_args=LINK_FLAGS,
                      define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")])
 
 
