@@ -46,18 +46,14 @@ public:
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
     // standard normal by the ziggurat method: one 64-bit draw gives the layer (7 bits),
-    // the sign (1 bit) and the abscissa (53 bits); ~99% of draws end at the first test.
+    // the sign (1 bit) and the abscissa (53 bits); ~99% of draws end at the first test,
+    // which is inlined, and the rest go on out of line.
     double gaussian() {
-        for (;;) {
-            const uint64_t bits = engine_();
-            const int i = static_cast<int>(bits & 127);
-            const uint64_t sign = (bits & 128) << 56;       // bit 7 moved to the sign bit
-            const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * zig_.x[i];
-            if (x < zig_.x[i + 1]) return with_sign(x, sign);  // inside the layer's core
-            if (i == 0) return with_sign(tail(), sign);      // beyond kTail
-            const double y = zig_.f[i] + uniform() * (zig_.f[i + 1] - zig_.f[i]);
-            if (y < std::exp(-0.5 * x * x)) return with_sign(x, sign);  // under the wedge
-        }
+        const uint64_t bits = engine_();
+        const int i = static_cast<int>(bits & 127);
+        const double x = static_cast<double>(static_cast<int64_t>(bits >> 11)) * 0x1.0p-53 * zig_.x[i];
+        if (x < zig_.x[i + 1]) return with_sign(x, (bits & 128) << 56);  // inside the core
+        return beyondCore(bits, x);
     }
 
     // n <= 8 standard normals: the same numbers, from the same draws, as n calls of
@@ -83,6 +79,22 @@ public:
     }
 
 private:
+    // The draw `bits` (abscissa x) fell outside its layer's core: the tail, the wedge
+    // under the curve, or a new draw.
+    __attribute__((noinline)) double beyondCore(uint64_t bits, double x) {
+        for (;;) {
+            const int i = static_cast<int>(bits & 127);
+            const uint64_t sign = (bits & 128) << 56;       // bit 7 moved to the sign bit
+            if (i == 0) return with_sign(tail(), sign);      // beyond kTail
+            const double y = zig_.f[i] + uniform() * (zig_.f[i + 1] - zig_.f[i]);
+            if (y < std::exp(-0.5 * x * x)) return with_sign(x, sign);  // under the wedge
+            bits = engine_();
+            const int j = static_cast<int>(bits & 127);
+            x = static_cast<double>(static_cast<int64_t>(bits >> 11)) * 0x1.0p-53 * zig_.x[j];
+            if (x < zig_.x[j + 1]) return with_sign(x, (bits & 128) << 56);
+        }
+    }
+
     // x >= 0 with its sign bit xor-ed: the same value as +-1.0 * x, without the branch a
     // random sign would mispredict half the time.
     static double with_sign(double x, uint64_t sign) {
