@@ -4,6 +4,9 @@
 builds it with the library sources it wraps, and the modules land where Python finds
 them from any folder (`import net`).
 """
+import os
+import sysconfig
+
 import numpy
 from Cython.Build import cythonize
 from setuptools import Extension, setup
@@ -15,7 +18,9 @@ from setuptools import Extension, setup
 # 4% on an ErDiscrim step, the same numbers to the bit.
 CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-function",
              "-flto", "-fvisibility=hidden"]
-LINK_FLAGS = ["-O3", "-flto=auto"]
+# GCC spreads the link-time step over the cores with =auto, which clang does not accept
+_CXX = os.environ.get("CXX") or sysconfig.get_config_var("CXX") or ""
+LINK_FLAGS = ["-O3", "-flto" if "clang" in _CXX else "-flto=auto"]
 EVONET = ["lib/evonet/evonet.cpp"]
 INCLUDES = [numpy.get_include(), "lib/evonet", "lib/common"]
 
