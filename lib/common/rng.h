@@ -50,26 +50,24 @@ public:
     // which is inlined, and the rest go on out of line.
     double gaussian() {
         const uint64_t bits = engine_();
-        const int i = static_cast<int>(bits & 127);
-        const double x = static_cast<double>(static_cast<int64_t>(bits >> 11)) * 0x1.0p-53 * zig_.x[i];
-        if (x < zig_.x[i + 1]) return with_sign(x, (bits & 128) << 56);  // inside the core
+        const double x = abscissa(bits);
+        if (x < zig_.x[(bits & 127) + 1]) return with_sign(x, (bits & 128) << 56);  // the core
         return beyondCore(bits, x);
     }
 
-    // n <= 8 standard normals: the same numbers, from the same draws, as n calls of
-    // gaussian(). The first tests of all n are made at once, on draws peeked from the
-    // engine, in a loop with no branch; the draws that end there up to the first one that
-    // does not are taken, and gaussian() goes on from that one.
+    // n standard normals: the same numbers, from the same draws, as n calls of
+    // gaussian(). The first tests of up to 8 at a time are made at once, on draws peeked
+    // from the engine, in a loop with no branch; the draws that end there up to the first
+    // one that does not are taken, and gaussian() goes on from that one.
     void gaussians(double* out, int n) {
+        for (; n > 8; out += 8, n -= 8) gaussians(out, 8);
         int taken = 0;
         if (const uint64_t* words = engine_.peek(n)) {
             bool inside[8];
             for (int j = 0; j < n; ++j) {
                 const uint64_t bits = Mt64::temper(words[j]);
-                const int i = static_cast<int>(bits & 127);
-                const double x = static_cast<double>(static_cast<int64_t>(bits >> 11)) *
-                                 0x1.0p-53 * zig_.x[i];
-                inside[j] = x < zig_.x[i + 1];
+                const double x = abscissa(bits);
+                inside[j] = x < zig_.x[(bits & 127) + 1];
                 out[j] = with_sign(x, (bits & 128) << 56);
             }
             while (taken < n && inside[taken]) ++taken;
@@ -89,10 +87,15 @@ private:
             const double y = zig_.f[i] + uniform() * (zig_.f[i + 1] - zig_.f[i]);
             if (y < std::exp(-0.5 * x * x)) return with_sign(x, sign);  // under the wedge
             bits = engine_();
-            const int j = static_cast<int>(bits & 127);
-            x = static_cast<double>(static_cast<int64_t>(bits >> 11)) * 0x1.0p-53 * zig_.x[j];
-            if (x < zig_.x[j + 1]) return with_sign(x, (bits & 128) << 56);
+            x = abscissa(bits);
+            if (x < zig_.x[(bits & 127) + 1]) return with_sign(x, (bits & 128) << 56);
         }
+    }
+
+    // the draw's 53 top bits as a fraction of its layer's width (layer: the low 7 bits)
+    double abscissa(uint64_t bits) const {
+        return static_cast<double>(static_cast<int64_t>(bits >> 11)) * 0x1.0p-53 *
+               zig_.x[bits & 127];
     }
 
     // x >= 0 with its sign bit xor-ed: the same value as +-1.0 * x, without the branch a

@@ -1,6 +1,6 @@
 // Checks the random numbers of lib/common against their definitions; run by tests/test_rng.py.
 //   mt64: the same outputs as std::mt19937_64 for the same seeds.
-//   gaussians(out, n): the same numbers as n calls of gaussian(), for every n <= 8,
+//   gaussians(out, n): the same numbers as n calls of gaussian(), for every n <= 12,
 //   across refills and rejected draws.
 // Prints one line per failure and exits 1 if there was any.
 #include <cstdio>
@@ -27,8 +27,8 @@ int main() {
     for (uint64_t seed = 1; seed <= 4; ++seed) {
         evo::Rng one(seed), batch(seed);
         for (int k = 0; k < 200000; ++k) {
-            const int n = 1 + k % 8;
-            double expected[8], got[8];
+            const int n = 1 + k % 12;
+            double expected[12], got[12];
             for (int j = 0; j < n; ++j) expected[j] = one.gaussian();
             batch.gaussians(got, n);
             if (std::memcmp(expected, got, sizeof(double) * n) != 0) {
