@@ -4,6 +4,7 @@ Er tasks (the C++ modules ErDiscrim, ErDpole, ErPredprey) are listed by name; an
 else is a Gymnasium id, found as envnames.resolve_gym_id says (after importing the
 module named by `[ADAPT] import`, if any).
 """
+import difflib
 import importlib
 
 from envnames import ER_TASKS, resolve_gym_id
@@ -19,7 +20,40 @@ def make_policy(config, render_mode=None):
     name = config.adapt.environment
     if name in ER_TASKS:
         return _make_er(config, name)
+    if config.task:
+        raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options")
     return _make_gym(config, name, render_mode)
+
+
+def _parse_task_value(kind, text):
+    if kind is bool:
+        if text.strip().lower() in ("1", "true", "yes", "on"):
+            return True
+        if text.strip().lower() in ("0", "false", "no", "off"):
+            return False
+        raise ValueError("expected 0 or 1")
+    if kind is float:
+        value = float(text)
+        if value != value or value in (float("inf"), float("-inf")):
+            raise ValueError("expected a finite number")
+        return value
+    return kind(text.strip())
+
+
+def apply_task_options(config, name, env, module):
+    """Set the [TASK] options of `config` on the Er task `env` (module.TASK_OPTIONS
+    names them, with their types); an unknown name or a bad value is a UsageError."""
+    options = getattr(module, "TASK_OPTIONS", {})
+    for key, text in config.task.items():
+        if key not in options:
+            close = difflib.get_close_matches(key, options, n=1, cutoff=0.6)
+            known = f"; did you mean {close[0]}?" if close else (
+                f" (its options: {', '.join(options)})" if options else " (it has none)")
+            raise UsageError(f"{config.path}: unknown option [TASK] {key} for {name}{known}")
+        try:
+            setattr(env, key, _parse_task_value(options[key][0], text))
+        except ValueError as err:
+            raise UsageError(f"{config.path}: [TASK] {key} = {text!r}: {err}") from None
 
 
 def _make_er(config, name):
@@ -29,6 +63,7 @@ def _make_er(config, name):
         raise UsageError(f"{config.path}: {name} simulates {robots} robot(s) but "
                          f"[ADAPT] nrobots = {config.adapt.nrobots}")
     env = module.PyErProblem()
+    apply_task_options(config, name, env, module)
     if hasattr(env, "maxsteps"):
         env.maxsteps = config.policy.maxsteps   # episode length comes from the .ini
     return ErPolicy(config, env, nrobots=robots, heterogeneous=config.adapt.heterogeneous)

@@ -83,9 +83,9 @@ def test_episodes(policy, seed, ntrials=None, test_noise=0.0):
     """Runs the test episodes of es.py -t (seed + 100000, nttrials of them) step by step and
     returns one (return, steps, final distance in mm) per episode.
 
-    test_noise adds N(0, test_noise^2) to every infrared reading (then clipped to [0, 1]) on
-    top of the task's own 0.03, to see how the robot copes with worse sensors. With 0 the
-    episodes are exactly those of `es.py -t bestgS<seed>.npy`."""
+    test_noise adds N(0, test_noise^2) to every infrared reading on top of the task's own
+    0.03 (unclipped, as the task's own noise), to see how the robot copes with worse
+    sensors. With 0 the episodes are exactly those of `es.py -t bestgS<seed>.npy`."""
     import seeding
     ntrials = ntrials or (policy.nttrials if policy.nttrials > 0 else policy.ntrials)
     episode_seed = seed + seeding.POSTEVAL_OFFSET
@@ -98,7 +98,7 @@ def test_episodes(policy, seed, ntrials=None, test_noise=0.0):
         total, steps = 0.0, 0
         while steps < policy.maxsteps:
             if test_noise > 0:
-                policy.ob[:] = np.clip(policy.ob + noise.normal(0.0, test_noise, policy.ob.size), 0.0, 1.0)
+                policy.ob[:] = policy.ob + noise.normal(0.0, test_noise, policy.ob.size)
             policy.net.updateNet()
             total += env.step()
             steps += 1

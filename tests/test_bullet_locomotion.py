@@ -105,13 +105,18 @@ def expected_reward(robot, probe, action, progress, step):
     return progress + 1.0 + feet - 0.1 * at_limit - 0.1 * probe.angle_to_target() ** 2
 
 
-def expected_terminated(robot, probe):
+def legs_down(probe):
+    return any(probe.touching(n) for n in ("fshin", "fthigh", "bshin", "bthigh"))
+
+
+def expected_terminated(robot, probe, legs_before):
+    """legs_before: whether a half-cheetah's thigh or shin touched the floor after the
+    step before (the reference judges its fall on those contacts)."""
     z, pitch, _ = probe.z_pitch_yaw()
     if robot in ("Hopper", "Walker2D"):
         return z <= 0.8 or abs(pitch) >= 1.0
     if robot == "HalfCheetah":
-        legs = any(probe.touching(n) for n in ("fshin", "fthigh", "bshin", "bthigh"))
-        return z < 0.3 or abs(pitch) > 1.0 or legs
+        return z < 0.3 or abs(pitch) > 1.0 or legs_before
     return z <= (0.26 if robot == "Ant" else 0.78)
 
 
@@ -124,6 +129,7 @@ def test_reward_and_termination_match_the_formula_on_recorded_steps(robot):
     rng = np.random.default_rng(11)
     actions = rng.uniform(-1.0, 1.0, size=(60,) + env.action_space.shape).astype(np.float32)
     potential = probe.potential()
+    legs_before = False   # the contacts are cleared at reset
     for step, action in enumerate(actions, start=1):
         _, reward, terminated, truncated, info = env.step(action)
         new_potential = probe.potential()
@@ -131,7 +137,8 @@ def test_reward_and_termination_match_the_formula_on_recorded_steps(robot):
         potential = new_potential
         assert reward == pytest.approx(expected_reward(robot, probe, action, progress, step), abs=1e-7)
         assert reward == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
-        assert terminated == expected_terminated(robot, probe)
+        assert terminated == expected_terminated(robot, probe, legs_before)
+        legs_before = robot == "HalfCheetah" and legs_down(probe)
         assert not truncated
         if terminated:
             break
@@ -208,6 +215,10 @@ def test_halfcheetah_ends_when_a_shin_touches_the_ground_but_not_a_foot(part, en
             break
     z, pitch, _ = probe.z_pitch_yaw()
     assert probe.touching(part) and z >= 0.3 and abs(pitch) < 1.0
+    # as in the reference, the fall is judged on the contacts of the step before
+    assert not terminated
+    _, _, terminated, _, _ = env.step(np.zeros(6, dtype=np.float32))
+    assert probe.touching(part)
     assert terminated == ends_episode
     env.close()
 

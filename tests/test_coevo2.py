@@ -189,7 +189,7 @@ def test_run_writes_snapshots_of_the_right_shapes(run_folder, referee):
         genomes = load(folder, f"S{SEED}G{g}.npy")
         F = load(folder, f"S{SEED}FitG{g}.npy")[:8, :8]
         assert np.array_equal(F, referee(genomes[:8], genomes[8:]))
-    assert float(lines[-1][2]) == round(F.mean(), 4)
+    assert lines[-1][2] == f"{F.mean():.4f}"
     # the learners changed some vectors, the rest stayed
     g0, g4 = load(folder, f"S{SEED}G0.npy"), load(folder, f"S{SEED}G4.npy")
     changed = np.any(g0 != g4, axis=1)

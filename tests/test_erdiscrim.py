@@ -50,7 +50,8 @@ def test_reset_draws_positions_in_the_specified_ranges():
         assert 100 <= cx <= 300 and 100 <= cy <= 200 and cr == 12.5
         assert 150 <= x <= 250 and 270 <= y <= 370 and 0 <= th < 2 * math.pi
         assert done[0] == 0
-        assert np.all((obs >= 0) & (obs <= 1))
+        low, high = env.observation_bounds()
+        assert np.all((obs >= low) & (obs <= high))
 
 
 def test_same_seed_same_episode_and_other_seeds_differ():
@@ -78,24 +79,58 @@ def test_two_instances_do_not_interfere():
     assert np.array_equal(np.array(trace), alone[0])
 
 
-def test_observation_noise_is_gaussian_then_clipped():
+def silent_readings(n=2000, **options):
+    """n steps of all 8 sensors with nothing in range, with the given task options."""
     env, obs, act, done = make(2)
+    for name, value in options.items():
+        setattr(env, name, value)
     env.reset()
     env.set_cylinder(350.0, 350.0)
     env.set_pose(150.0, 150.0, 0.0)  # nothing within sensor range
     samples = []
-    for _ in range(2000):
+    for _ in range(n):
         act[:] = 0.0
         env.step()
         samples.append(obs.copy())
-    s = np.array(samples).ravel()
+    return np.array(samples).ravel()
+
+
+def test_observation_noise_is_gaussian_and_not_clipped():
+    s = silent_readings()
+    assert s.min() < -0.08 and s.max() < 0.2     # 16000 draws reach beyond 3 sigma
+    assert s.mean() == pytest.approx(0.0, abs=0.03 * 4 / math.sqrt(s.size))
+    assert s.std() == pytest.approx(0.03, rel=0.03)
+    assert np.mean(np.abs(s) > 0.06) == pytest.approx(2 * 0.02275, abs=0.006)  # beyond 2 sigma
+    low, high = ErDiscrim.PyErProblem().observation_bounds()
+    assert (low, high) == pytest.approx((-0.03 * 12.02, 1 + 0.03 * 12.02))
+
+
+def test_clipped_observation_noise_is_half_normal():
+    s = silent_readings(clip_observations=True)
     assert s.min() == 0.0 and s.max() <= 1.0
     assert np.mean(s == 0.0) == pytest.approx(0.5, abs=0.02)
     pos = s[s > 0]
     # half-normal with sigma 0.03: mean sigma*sqrt(2/pi)
     assert pos.mean() == pytest.approx(0.03 * math.sqrt(2 / math.pi), rel=0.05)
     assert np.mean(pos ** 2) == pytest.approx(0.03 ** 2, rel=0.05)
-    assert np.mean(pos > 0.06) == pytest.approx(2 * 0.02275, abs=0.01)  # beyond 2 sigma
+
+
+def test_noise_level_is_an_option_and_keeps_the_start_states():
+    assert silent_readings(ir_noise=0.1).std() == pytest.approx(0.1, rel=0.03)
+    assert np.all(silent_readings(200, ir_noise=0.0) == 0.0)
+    quiet, noisy = make(5), make(5)
+    quiet[0].ir_noise = 0.0
+    quiet[0].reset()
+    noisy[0].reset()
+    assert quiet[0].pose() == noisy[0].pose() and quiet[0].cylinder() == noisy[0].cylinder()
+    env = ErDiscrim.PyErProblem()
+    with pytest.raises(ValueError, match="ir_noise"):
+        env.ir_noise = -0.1
+    with pytest.raises(ValueError, match="ir_rows"):
+        env.ir_rows = "both"
+    assert sorted(ErDiscrim.TASK_OPTIONS) == ["clip_actions", "clip_observations", "ir_noise", "ir_rows"]
+    for name, (kind, default, _) in ErDiscrim.TASK_OPTIONS.items():
+        assert getattr(env, name) == default and isinstance(default, kind)
 
 
 def test_reward_near_the_cylinder_and_collision_ends_the_episode():
@@ -117,9 +152,14 @@ def test_reward_near_the_cylinder_and_collision_ends_the_episode():
     assert env.pose()[1] == pytest.approx(160.0 - 14.4 * (len(rewards) - 1))
 
 
-def test_actions_are_clipped_to_low_high():
+def test_actions_are_not_clipped_unless_asked():
     env, obs, act, done = make(4)
     env.reset()
+    env.set_pose(200.0, 250.0, 0.0)
+    act[:] = [1.5, 1.5]
+    env.step()
+    assert env.pose()[0] == pytest.approx(200.0 + 1.5 * 14.4)   # as the reference moves
+    env.clip_actions = True
     env.set_pose(200.0, 250.0, 0.0)
     act[:] = [7.0, 7.0]
     env.step()

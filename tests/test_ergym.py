@@ -80,7 +80,13 @@ def test_spaces_are_the_tasks_bounds():
     dpole, discrim = ErDpoleEnv(), ErDiscrimEnv()
     assert dpole.action_space == gym.spaces.Box(-1, 1, (1,), np.float32)
     assert discrim.action_space == gym.spaces.Box(-1, 1, (2,), np.float32)
-    assert discrim.observation_space == gym.spaces.Box(0, 1, (8,), np.float32)
+    # unclipped noise of std 0.03 from a generator that never exceeds 12.02 std
+    assert discrim.observation_space == gym.spaces.Box(np.float32(-0.3606), np.float32(1.3606), (8,), np.float32)
+    clipped = ErDiscrimEnv(clip_observations=True, ir_rows="header")
+    assert clipped.observation_space == gym.spaces.Box(0, 1, (8,), np.float32)
+    assert clipped.task.ir_rows == "header"
+    with pytest.raises(TypeError, match="unknown option 'noise'"):
+        ErDiscrimEnv(noise=0.1)
     # twice the failure limits: x 2.4 m of 4.8, angles 0.628329 rad of 0.52
     np.testing.assert_allclose(dpole.observation_space.high, [1.0, 2 * 0.628329 / 0.52, 2 * 0.628329 / 0.52],
                                rtol=1e-6)

@@ -105,8 +105,8 @@ def test_prey_survives_the_episode():
     total = 0.0
     for t in range(1, 16):
         total += env.step()
-        assert done[0] == (1 if t == 15 else 0)
-    assert total == 0.0
+        assert done[0] == 0   # as in the reference, the time limit is the caller's to stop at
+    assert total == 0.0 and obs[22] == 1.0
     assert env.pose(0)[0] == pytest.approx(1000 - 15 * 40)
     assert env.pose(1)[0] == pytest.approx(2000 + 15 * 50)
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from ErDiscrim import RobotWorld, ir_response
+from ErDiscrim import RobotWorld, ir_reading, ir_response
 
 # Sensor directions (deg, counter-clockwise from the heading) as documented in doc/infrared.md.
 KHEPERA_ANGLES = [-69.2, -42.0, -8.4, 15.8, 44.2, 74.2, 168.5, -166.2]
@@ -23,10 +23,14 @@ def test_nothing_in_range_reads_zero():
                 assert np.all(ir_response(model, cls, 200.0, bearing, 12.5) == 0.0)
 
 
-def approach(model, what, sensor_bearing):
+INITDIST = {"khepera": 5.0, "marxbot": 4.0}     # the tables' first row, mm
+GAPS = np.arange(150.0, 0.4, -0.5)
+
+
+def approach(model, what, sensor_bearing, rows="original"):
     """Readings of all sensors while an object comes closer along `sensor_bearing`."""
     readings = []
-    for gap in np.arange(150.0, 0.4, -0.5):
+    for gap in GAPS:
         w = RobotWorld()
         w.add_robot(model, 1000.0, 1000.0, 0.0)
         r = w.radius(0)
@@ -40,20 +44,45 @@ def approach(model, what, sensor_bearing):
         else:  # another robot
             d = r + gap + 85.0
             w.add_robot("marxbot", 1000.0 + d * c, 1000.0 + d * s, 0.0)
-        readings.append(w.infrared(0))
+        readings.append(w.infrared(0, rows))
     return np.array(readings)
 
 
+@pytest.mark.parametrize("rows", ["original", "header"])
 @pytest.mark.parametrize("model,angles", [("khepera", KHEPERA_ANGLES), ("marxbot", MARXBOT_ANGLES)])
 @pytest.mark.parametrize("what", ["wall", "cylinder", "robot"])
-def test_activation_rises_monotonically_as_an_object_approaches(model, angles, what):
+def test_activation_rises_monotonically_as_an_object_approaches(model, angles, what, rows):
     k = 3
-    a = approach(model, what, math.radians(angles[k]))[:, k]
+    a = approach(model, what, math.radians(angles[k]), rows)[:, k]
     assert a[0] == 0.0                       # starts out of range
     assert np.all(np.diff(a) >= 0.0)         # never falls while approaching
     assert a[-1] > 0.6                       # strong near contact
-    rising = np.diff(a[(a > 0.0) & (a < 1.0)])
-    assert rising.size > 5 and np.all(rising > 0.0)  # strictly rising between 0 and the cap
+    # strictly rising between 0 and the cap; the original reading holds its first row
+    # for a wall nearer than initdist
+    held = (GAPS < INITDIST[model]) if (rows, what) == ("original", "wall") else np.zeros(GAPS.size, bool)
+    live = (a > 0.0) & (a < 1.0) & ~held
+    rising = np.diff(a[live])
+    assert rising.size > 5 and np.all(rising > 0.0)
+    if held.any():
+        assert np.all(a[held] == a[held][0])
+
+
+@pytest.mark.parametrize("model", ["khepera", "marxbot"])
+def test_original_reading_shifts_cylinders_and_robots_and_cuts_off_at_the_last_row(model):
+    initdist, last = INITDIST[model], {"khepera": 45.0, "marxbot": 104.0}[model]
+    for gap in (2.0, 7.0, 15.0, 30.0):
+        header = lambda cls, g, r=12.5: ir_response(model, cls, g, 0.3, r)
+        assert np.array_equal(ir_reading(model, "scylinder", gap, 0.3, 12.5),
+                              header("scylinder", gap + 2 * initdist)
+                              if gap + 2 * initdist < last else np.zeros(8))
+        assert np.array_equal(ir_reading(model, "robot", gap, 0.3),
+                              header("cylinder", gap + initdist, {"khepera": 27.5, "marxbot": 85.0}[model]))
+        assert np.array_equal(ir_reading(model, "wall", gap, 0.3), header("wall", max(gap, initdist), 0.0))
+        assert np.array_equal(ir_reading(model, "wall", gap, 0.3, rows="header"), header("wall", gap, 0.0))
+    # nothing from initdist + ndist * interval on, though the model itself reaches farther
+    assert np.all(ir_reading(model, "wall", last, 0.0) == 0.0)
+    assert ir_response(model, "wall", last, 0.0).max() > 0.0
+    assert ir_reading(model, "wall", last - 0.01, 0.0).max() > 0.0
 
 
 @pytest.mark.parametrize("model,angles", [("khepera", KHEPERA_ANGLES), ("epuck", KHEPERA_ANGLES),
@@ -93,5 +122,5 @@ def test_objects_sum_and_each_sensor_is_capped_at_one():
     w.add_robot("khepera", 28.5, 28.5, math.radians(225))  # tucked into a corner
     a = w.infrared(0)
     assert np.all(a <= 1.0) and a.max() == 1.0
-    one = ir_response("khepera", "wall", 1.0, math.radians(-90 - 225 + 360), 0.0)
+    one = ir_reading("khepera", "wall", 1.0, math.radians(-90 - 225 + 360))
     assert np.all(a >= np.minimum(one, 1.0) - 1e-12)

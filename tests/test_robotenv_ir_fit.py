@@ -9,23 +9,36 @@ import os
 import numpy as np
 import pytest
 
-from ErDiscrim import ir_response
+from ErDiscrim import ir_reading
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CANDIDATES = [os.path.join(os.path.dirname(REPO), "shared", "data", "ir-samples"),
               "/work/shared/data/ir-samples"]
 DATA = next((d for d in CANDIDATES if os.path.isdir(d)), None)
 
-# RMS errors documented in doc/infrared.md (rounded up in the last digit).
+# RMS errors documented in doc/infrared.md (rounded up in the last digit), per table and
+# per kind of object read from it: (robot, source, table, object radius).
 DOCUMENTED_RMS = {
-    ("khepera", "wall", "khepera-wall"): 0.0318,
-    ("khepera", "cylinder", "khepera-cylinder"): 0.0237,
-    ("marxbot", "wall", "marxbot-wall"): 0.0141,
-    ("marxbot", "cylinder", "marxbot-cylinder"): 0.0068,
-    ("marxbot", "scylinder", "marxbot-scylinder"): 0.0079,
+    ("khepera", "wall", "khepera-wall", 0.0): 0.0318,
+    ("khepera", "scylinder", "khepera-cylinder", 12.5): 0.0202,
+    ("marxbot", "wall", "marxbot-wall", 0.0): 0.0141,
+    ("marxbot", "cylinder", "marxbot-cylinder", 85.0): 0.0064,
+    ("marxbot", "scylinder", "marxbot-scylinder", 12.5): 0.0074,
+    ("marxbot", "robot", "marxbot-cylinder", 85.0): 0.0068,
 }
-CYLINDER_RADIUS = {("khepera", "cylinder"): 12.5, ("marxbot", "cylinder"): 85.0,
-                   ("marxbot", "scylinder"): 12.5}
+HEADER_RMS = {
+    ("khepera", "wall", "khepera-wall", 0.0): 0.0318,
+    ("khepera", "cylinder", "khepera-cylinder", 12.5): 0.0237,
+    ("marxbot", "wall", "marxbot-wall", 0.0): 0.0141,
+    ("marxbot", "cylinder", "marxbot-cylinder", 85.0): 0.0068,
+    ("marxbot", "scylinder", "marxbot-scylinder", 12.5): 0.0079,
+}
+
+
+def original_gap(source, d, initdist, interval):
+    """The gap at which the reference reads row d for this kind of object: walls as the
+    header says, a cylinder object 2 * initdist nearer, another robot initdist nearer."""
+    return {"wall": initdist + d * interval, "robot": d * interval}.get(source, d * interval - initdist)
 
 
 def load(path):
@@ -43,18 +56,32 @@ def load(path):
     return table, initdist, interval
 
 
-@pytest.mark.skipif(DATA is None, reason="measured IR tables not found (../shared/data/ir-samples "
-                                         "next to the repository): nothing to compare with")
-@pytest.mark.parametrize("key", sorted(DOCUMENTED_RMS))
-def test_model_error_stays_below_the_documented_value(key):
-    model, cls, name = key
+def rms_error(key, rows):
+    model, source, name, radius = key
     table, initdist, interval = load(os.path.join(DATA, name + ".sample"))
     nd, na, _ = table.shape
-    radius = CYLINDER_RADIUS.get((model, cls), 0.0)
-    pred = np.empty_like(table)
+    diffs = []
     for d in range(nd):
+        gap = initdist + d * interval if rows == "header" else original_gap(source, d, initdist, interval)
+        if gap < 0.0:
+            continue  # a row the reference never reads (the robot would be inside the object)
         for a in range(na):
-            pred[d, a] = np.minimum(ir_response(model, cls, initdist + d * interval,
-                                                math.radians(2 * a), radius), 1.0)
-    rms = math.sqrt(np.mean((pred - table) ** 2))
-    assert rms <= DOCUMENTED_RMS[key]
+            pred = np.minimum(ir_reading(model, source, gap, math.radians(2 * a), radius, rows=rows), 1.0)
+            diffs.append(pred - table[d, a])
+    return math.sqrt(np.mean(np.square(diffs)))
+
+
+needs_tables = pytest.mark.skipif(DATA is None, reason="measured IR tables not found "
+                                  "(../shared/data/ir-samples next to the repository): nothing to compare with")
+
+
+@needs_tables
+@pytest.mark.parametrize("key", sorted(DOCUMENTED_RMS))
+def test_model_read_as_the_reference_reads_matches_the_tables(key):
+    assert rms_error(key, "original") <= DOCUMENTED_RMS[key]
+
+
+@needs_tables
+@pytest.mark.parametrize("key", sorted(HEADER_RMS))
+def test_model_read_at_the_header_gaps_matches_the_tables(key):
+    assert rms_error(key, "header") <= HEADER_RMS[key]

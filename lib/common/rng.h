@@ -41,6 +41,10 @@ public:
     explicit Rng(uint64_t seed = 0) : zig_(ZigguratTables::get()) { this->seed(seed); }
     void seed(uint64_t seed) { engine_.seed(seed); }
 
+    // |gaussian()| stays below this: a tail draw is kTail + a with a^2 <= 2 b, and
+    // b = -log(1 - u) <= 53 ln 2, so |x| <= 3.4426 + 8.5720 (the core and wedges are nearer)
+    static constexpr double kGaussianBound = 12.02;
+
     // uniform in [0, 1) with 53 random bits
     double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }

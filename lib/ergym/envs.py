@@ -234,15 +234,18 @@ class ErDiscrimEnv(ErTaskEnv):
     ## Action Space
 
     `Box(-1, 1, (2,), float32)`: the speeds of the left and right wheel as fractions of
-    the maximum, 144 mm/s (one control step lasts 0.1 s). Values outside [-1, 1] are
-    clipped by the task.
+    the maximum, 144 mm/s (one control step lasts 0.1 s). As in the reference task,
+    values outside [-1, 1] are not clipped (`clip_actions=True` clips them).
 
     ## Observation Space
 
-    `Box(0, 1, (8,), float32)`: the 8 infrared proximity sensors (0 nothing within range,
-    1 saturated; range a few centimetres), each with Gaussian noise of standard deviation
-    0.03 added at every step and then clipped to [0, 1]. Sensors 0-5 face the front half
-    (right to left), 6 and 7 the back.
+    `Box(-0.3606, 1.3606, (8,), float32)`: the 8 infrared proximity sensors (0 nothing
+    within range, 1 saturated; range a few centimetres), each with Gaussian noise of
+    standard deviation 0.03 added at every step and, as in the reference task, not
+    clipped: readings run a little below 0 and above 1. The bounds are those the noise
+    generator can reach (12.02 standard deviations); with `clip_observations=True` the
+    space is `Box(0, 1)`. Sensors 0-5 face the front half (right to left), 6 and 7 the
+    back.
 
     ## Rewards
 
@@ -265,9 +268,11 @@ class ErDiscrimEnv(ErTaskEnv):
 
     ## Arguments
 
-    `gymnasium.make("ErDiscrim-v0", render_mode=None | "rgb_array" | "human")` after
-    `import ergym`. `robot_pose()` gives (x, y, heading), `cylinder()` (x, y, radius) and
-    `distance_to_cylinder()` the centre distance in mm.
+    `gymnasium.make("ErDiscrim-v0", render_mode=None | "rgb_array" | "human", **options)`
+    after `import ergym`, where the options are the task's [TASK] options (`ir_noise`,
+    `ir_rows`, `clip_observations`, `clip_actions`; ErDiscrim.TASK_OPTIONS lists them
+    with their defaults). `robot_pose()` gives (x, y, heading), `cylinder()` (x, y,
+    radius) and `distance_to_cylinder()` the centre distance in mm.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -275,9 +280,16 @@ class ErDiscrimEnv(ErTaskEnv):
     ninputs, noutputs = 8, 2
     NEAR_DISTANCE = 100.0
 
-    def __init__(self, render_mode=None):
+    def __init__(self, render_mode=None, **options):
         super().__init__(render_mode)
-        self.observation_space = spaces.Box(0.0, 1.0, shape=(8,), dtype=np.float32)
+        import ErDiscrim
+        for name, value in options.items():
+            if name not in ErDiscrim.TASK_OPTIONS:
+                raise TypeError(f"ErDiscrimEnv: unknown option {name!r}; the options are "
+                                f"{', '.join(ErDiscrim.TASK_OPTIONS)}")
+            setattr(self.task, name, value)
+        low, high = self.task.observation_bounds()
+        self.observation_space = spaces.Box(np.float32(low), np.float32(high), shape=(8,), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
 
     def robot_pose(self):

@@ -9,8 +9,16 @@ include "robotenv_decl.pxi"
 include "task_wrapper.pxi"
 
 cdef extern from "erdiscrim.h" namespace "robotenv":
+    cdef cppclass ErDiscrimOptions:
+        double ir_noise
+        IrRows ir_rows
+        cbool clip_observations
+        cbool clip_actions
     cdef cppclass CTask "robotenv::ErDiscrim":
         CTask()
+        ErDiscrimOptions& options()
+        double observation_low()
+        double observation_high()
         void seed(uint64_t)
         TaskBuffers& buffers()
         void reset()
@@ -24,10 +32,59 @@ cdef extern from "erdiscrim.h" namespace "robotenv":
         void observe()
 
 
+# The [TASK] options of an experiment (name: type, default, meaning); each is an
+# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
+TASK_OPTIONS = {
+    "ir_noise": (float, 0.03, "standard deviation of the Gaussian noise added to each infrared reading"),
+    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
+    "clip_observations": (bool, False, "clip the noisy infrared readings to [0, 1]"),
+    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+}
+
+
 cdef class PyErProblem(_ErProblemBase):
     """One independent ErDiscrim task (its own world, robot and random numbers; seed 0
-    until seed() is called)."""
+    until seed() is called). Its TASK_OPTIONS are attributes."""
     cdef CTask task
+
+    @property
+    def ir_noise(self):
+        return self.task.options().ir_noise
+
+    @ir_noise.setter
+    def ir_noise(self, double value):
+        if not value >= 0.0 or value == float("inf"):
+            raise ValueError(f"ir_noise must be a finite number >= 0, got {value!r}")
+        self.task.options().ir_noise = value
+
+    @property
+    def ir_rows(self):
+        return _ir_rows_name(self.task.options().ir_rows)
+
+    @ir_rows.setter
+    def ir_rows(self, value):
+        self.task.options().ir_rows = _ir_rows(value)
+
+    @property
+    def clip_observations(self):
+        return self.task.options().clip_observations
+
+    @clip_observations.setter
+    def clip_observations(self, cbool value):
+        self.task.options().clip_observations = value
+
+    def observation_bounds(self):
+        """(low, high) that every observation keeps with the current options."""
+        return self.task.observation_low(), self.task.observation_high()
+
+    @property
+    def clip_actions(self):
+        return self.task.options().clip_actions
+
+    @clip_actions.setter
+    def clip_actions(self, cbool value):
+        self.task.options().clip_actions = value
 
     def __cinit__(self):
         self._buf = &self.task.buffers()

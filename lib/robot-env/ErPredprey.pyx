@@ -9,8 +9,12 @@ include "robotenv_decl.pxi"
 include "task_wrapper.pxi"
 
 cdef extern from "erpredprey.h" namespace "robotenv":
+    cdef cppclass ErPredpreyOptions:
+        IrRows ir_rows
+        cbool clip_actions
     cdef cppclass CTask "robotenv::ErPredprey":
         CTask(int)
+        ErPredpreyOptions& options()
         void seed(uint64_t)
         TaskBuffers& buffers()
         int steps()
@@ -25,9 +29,35 @@ cdef extern from "erpredprey.h" namespace "robotenv":
         void observe()
 
 
+# The [TASK] options of an experiment (name: type, default, meaning); each is an
+# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
+TASK_OPTIONS = {
+    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
+    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+}
+
+
 cdef class PyErProblem(_ErProblemBase):
-    """One independent predator-prey task. Its reset is deterministic (no randomness)."""
+    """One independent predator-prey task. Its reset is deterministic (no randomness).
+    Its TASK_OPTIONS are attributes."""
     cdef CTask* task
+
+    @property
+    def ir_rows(self):
+        return _ir_rows_name(self.task.options().ir_rows)
+
+    @ir_rows.setter
+    def ir_rows(self, value):
+        self.task.options().ir_rows = _ir_rows(value)
+
+    @property
+    def clip_actions(self):
+        return self.task.options().clip_actions
+
+    @clip_actions.setter
+    def clip_actions(self, cbool value):
+        self.task.options().clip_actions = value
 
     def __cinit__(self, maxsteps=1000):
         self.task = new CTask(1000)
@@ -73,7 +103,8 @@ cdef class PyErProblem(_ErProblemBase):
         self.task.reset()
 
     def step(self):
-        """Moves predator then prey; returns 1 - t/maxsteps on a catch, else 0."""
+        """Moves predator then prey; returns 1 - t/maxsteps on a catch, else 0. Done is
+        set by a catch only: the caller stops the episode at maxsteps."""
         self._require_buffers()
         return self.task.step()
 

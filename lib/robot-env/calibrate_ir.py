@@ -136,7 +136,9 @@ def fit_robot(robot, data_dir):
         tab, i0, iv = loaded[TABLES[robot][c]]
         diff = model_table(params[c], phis, sens, robot, c, tab.shape, i0, iv) - tab
         errors[c] = (float(np.sqrt(np.mean(diff ** 2))), float(np.abs(diff).max()))
-    return phis, sens, params, errors
+    wall, initdist, interval = loaded[TABLES[robot]["wall"]]
+    rows = (initdist, interval, wall.shape[0])   # the cylinder tables have the same rows
+    return phis, sens, params, errors, rows
 
 
 def header_text(fits):
@@ -151,15 +153,22 @@ def header_text(fits):
         "    double gain, range, dist_p, dist_q, aperture, angle_m, angle_n, mount;",
         "};",
         "",
+        "// The measured tables' rows: row d holds the readings at a gap of initdist + d * interval mm.",
+        "struct IrTableRows {",
+        "    double initdist, interval;",
+        "    int ndist;",
+        "};",
+        "",
         "struct IrRobotConstants {",
         "    double sensor_angle[8];          // rad, counter-clockwise from the heading",
         "    double sensitivity[8];           // factor on each sensor's range",
         "    IrClassConstants object[3];      // wall, cylinder, small cylinder",
+        "    IrTableRows rows;                // of the wall and cylinder tables",
         "};",
         "",
     ]
     for robot in ("khepera", "marxbot"):
-        phis, sens, params, errors = fits[robot]
+        phis, sens, params, errors, rows = fits[robot]
         lines.append(f"// fit error (RMS / max abs) per table:")
         for c in CLASSES:
             lines.append(f"//   {robot}-{c}: {errors[c][0]:.4f} / {errors[c][1]:.4f}")
@@ -169,7 +178,8 @@ def header_text(fits):
         lines.append("    {")
         for c in CLASSES:
             lines.append("        {" + ", ".join(f"{v:.9g}" for v in params[c]) + "},  // " + c)
-        lines.append("    }")
+        lines.append("    },")
+        lines.append("    {%.9g, %.9g, %d}," % rows)
         lines.append("};")
         lines.append("")
     lines.append("}  // namespace robotenv")
@@ -184,8 +194,8 @@ def main(argv):
         sys.exit(f"no infrared tables in {data_dir}")
     fits = {}
     for robot in ("khepera", "marxbot"):
-        phis, sens, params, errors = fit_robot(robot, data_dir)
-        fits[robot] = (phis, sens, params, errors)
+        phis, sens, params, errors, rows = fit_robot(robot, data_dir)
+        fits[robot] = (phis, sens, params, errors, rows)
         print(f"{robot}: sensor angles (deg) " + " ".join(f"{np.degrees(v):.1f}" for v in phis))
         print(f"  sensitivities " + " ".join(f"{v:.3f}" for v in sens))
         for c in CLASSES:

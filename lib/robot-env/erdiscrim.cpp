@@ -29,7 +29,11 @@ void ErDiscrim::reset() {
 }
 
 double ErDiscrim::step() {
-    const double a0 = clip(buf_.act[0], kLow, kHigh), a1 = clip(buf_.act[1], kLow, kHigh);
+    double a0 = buf_.act[0], a1 = buf_.act[1];
+    if (options_.clip_actions) {
+        a0 = clip(a0, kLow, kHigh);
+        a1 = clip(a1, kLow, kHigh);
+    }
     const int hit = move_robot(world_, robots_, 0, a0, a1);
     double reward = 0.0;
     if (hit != 0) {
@@ -45,22 +49,26 @@ double ErDiscrim::step() {
     return reward;
 }
 
-// IR plus Gaussian noise, clipped to [0, 1] after the noise (the reference clipped first).
-// The clip is done four lanes at a time with blends: written as scalar code GCC turns it
-// into branches, and with the IR mostly 0 the lower bound is hit at random, half the time.
+// The capped IR plus Gaussian noise, which the reference leaves unclipped: readings run
+// a little below 0 and above 1. The noise is drawn even at ir_noise = 0, so the start
+// states of a seed do not depend on the noise level.
+// The optional clip is done four lanes at a time with blends: written as scalar code GCC
+// turns it into branches, and with the IR mostly 0 the lower bound is hit at random.
 void ErDiscrim::observe() {
     typedef double v4d __attribute__((vector_size(32)));
     typedef float v4f __attribute__((vector_size(16)));
     double noisy[8], noise[8];
-    infrared(world_, robots_, 0, noisy);
+    infrared(world_, robots_, 0, noisy, options_.ir_rows);
     rng_.gaussians(noise, 8);
-    for (int s = 0; s < 8; ++s) noisy[s] += kNoiseStd * noise[s];
+    for (int s = 0; s < 8; ++s) noisy[s] += options_.ir_noise * noise[s];
     const v4d zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
     for (int s = 0; s < 8; s += 4) {
         v4d v;
         std::memcpy(&v, noisy + s, sizeof v);
-        v = v < zero ? zero : v;  // exactly clip(v, 0, 1) = min(max(v, 0), 1)
-        v = one < v ? one : v;
+        if (options_.clip_observations) {
+            v = v < zero ? zero : v;  // exactly clip(v, 0, 1) = min(max(v, 0), 1)
+            v = one < v ? one : v;
+        }
         const v4f f = __builtin_convertvector(v, v4f);
         std::memcpy(buf_.obs + s, &f, sizeof f);
     }

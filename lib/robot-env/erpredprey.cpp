@@ -24,20 +24,26 @@ void ErPredprey::reset() {
     *buf_.done = 0;
 }
 
+// As in the reference, done is cleared at each step and set only by a catch: the episode
+// loop, not the task, stops at the time limit.
 double ErPredprey::step() {
     ++t_;
+    done_ = false;
     bool caught = false;
     for (int i = 0; i < kRobots; ++i) {
         const float* a = buf_.act + kOutputs * i;
-        const int hit = move_robot(world_, robots_, i, clip(a[0], kLow, kHigh), clip(a[1], kLow, kHigh));
+        double a0 = a[0], a1 = a[1];
+        if (options_.clip_actions) {
+            a0 = clip(a0, kLow, kHigh);
+            a1 = clip(a1, kLow, kHigh);
+        }
+        const int hit = move_robot(world_, robots_, i, a0, a1);
         if (hit > 0) caught = true;  // touched the other robot (wall hits just cancel the move)
     }
     double reward = 0.0;
     if (caught) {
         done_ = true;
         reward = 1.0 - static_cast<double>(t_) / steps_;
-    } else if (t_ >= steps_) {
-        done_ = true;  // the prey survived the whole episode
     }
     observe();
     *buf_.done = done_ ? 1 : 0;
@@ -53,7 +59,7 @@ void ErPredprey::observe_robot(int i, float* out) const {
     const Robot& me = robots_[i];
     const Robot& other = robots_[1 - i];
     double ir[8];
-    infrared(world_, robots_, i, ir);
+    infrared(world_, robots_, i, ir, options_.ir_rows);
     for (int s = 0; s < 8; ++s) out[s] = static_cast<float>(ir[s]);
     camera_sectors(me, other, out + 8);
     out[16] = static_cast<float>(blob_size(me, other));

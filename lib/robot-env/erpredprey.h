@@ -4,11 +4,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "ir_model.h"
 #include "robot.h"
 #include "task_buffers.h"
 #include "world.h"
 
 namespace robotenv {
+
+// What an experiment may change ([TASK] options; the defaults are the reference's task).
+struct ErPredpreyOptions {
+    IrRows ir_rows = IrRows::Original;  // how the infrared tables are read
+    bool clip_actions = false;          // clip the wheel commands to [low, high]
+};
 
 class ErPredprey {
 public:
@@ -16,6 +23,7 @@ public:
     static constexpr double kLow = -1.0, kHigh = 1.0;
 
     explicit ErPredprey(int steps = 1000);
+    ErPredpreyOptions& options() { return options_; }
     void seed(uint64_t) {}  // the task has no randomness: reset is deterministic
     TaskBuffers& buffers() { return buf_; }
 
@@ -39,6 +47,7 @@ private:
     World world_;
     std::vector<Robot> robots_;
     TaskBuffers buf_;
+    ErPredpreyOptions options_;
     int steps_;
     int t_ = 0;
     bool done_ = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace robotenv {
 
@@ -118,6 +119,17 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
     }
 }
 
+double ir_table_gap(const IrRobotConstants& c, IrSource source, double gap, IrRows rows) {
+    if (rows == IrRows::Header) return gap;
+    const IrTableRows& t = c.rows;
+    // the reference's row index for each source, as a gap in the header's meaning
+    const double shift = source == IrSource::Cylinder ? 2.0 * t.initdist
+                         : source == IrSource::Robot  ? t.initdist
+                                                      : 0.0;
+    const double g = std::max(gap + shift, t.initdist);  // row 0 below the first row
+    return g < t.initdist + t.ndist * t.interval ? g : std::numeric_limits<double>::infinity();
+}
+
 namespace {
 // The response to an object in direction (dx, dy) from the robot's centre, `dist` away:
 // the bearing's cosine and sine are that direction rotated by -theta. (At dist 0 the
@@ -130,7 +142,8 @@ void add_seen(const Robot& me, const IrRobotConstants& c, IrClass cls, double ob
 }
 }  // namespace
 
-void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8]) {
+void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8],
+              IrRows rows) {
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;
@@ -157,7 +170,8 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
             continue;  // light bulbs are not seen by the proximity sensors
         }
         dist = std::sqrt(dx * dx + dy * dy);
-        const double gap = dist - me.radius - radius;
+        const double gap = ir_table_gap(c, cls == kIrWall ? IrSource::Wall : IrSource::Cylinder,
+                                        dist - me.radius - radius, rows);
         if (gap >= reach[cls]) continue;  // skip the bearing for far objects
         add_seen(me, c, cls, radius, gap, dx, dy, dist, out);
     }
@@ -166,7 +180,7 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
         const Robot& o = robots[j];
         const double dx = o.x - me.x, dy = o.y - me.y;
         const double dist = std::sqrt(dx * dx + dy * dy);
-        const double gap = dist - me.radius - o.radius;
+        const double gap = ir_table_gap(c, IrSource::Robot, dist - me.radius - o.radius, rows);
         if (gap >= reach[kIrCylinder]) continue;
         add_seen(me, c, kIrCylinder, o.radius, gap, dx, dy, dist, out);
     }

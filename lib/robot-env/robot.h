@@ -40,7 +40,7 @@ struct WheelSteps {
     double left, right;  // mm travelled by each wheel during one control step
 };
 
-// Motor commands (already clipped by the caller) to wheel displacements.
+// Motor commands to wheel displacements (the task decides whether they are clipped).
 WheelSteps wheel_steps(const Robot& r, double a0, double a1);
 
 // Exact motion along the arc the two wheel displacements describe.

@@ -41,9 +41,14 @@ cdef extern from "ir_model.h" namespace "robotenv":
         pass
     cdef enum IrClass:
         kIrWall, kIrCylinder, kIrSmallCylinder
+    cdef enum class IrRows(int):
+        Original, Header
+    cdef enum class IrSource(int):
+        Wall, Cylinder, Robot
     const IrRobotConstants& ir_constants(Model)
     void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double, double*)
-    void infrared(const World&, const vector[Robot]&, int, double*)
+    double ir_table_gap(const IrRobotConstants&, IrSource, double, IrRows)
+    void infrared(const World&, const vector[Robot]&, int, double*, IrRows)
 
 cdef extern from "sensors.h" namespace "robotenv":
     void ground_gradient(const World&, const Robot&, float*)
@@ -60,7 +65,24 @@ cdef extern from "task_buffers.h" namespace "robotenv":
 
 
 _MODELS = {"khepera": Model.Khepera, "epuck": Model.EPuck, "marxbot": Model.MarXbot}
+_RADIUS = {"khepera": 27.5, "epuck": 35.0, "marxbot": 85.0}
 _IR_CLASSES = {"wall": 0, "cylinder": 1, "scylinder": 2}
+# what each kind of object is to the model (class) and to the reading rule (source)
+_IR_SOURCES = {"wall": (0, IrSource.Wall), "cylinder": (1, IrSource.Cylinder),
+               "scylinder": (2, IrSource.Cylinder), "robot": (1, IrSource.Robot)}
+IR_ROWS = ("original", "header")
+
+
+cdef IrRows _ir_rows(name) except *:
+    if name == "original":
+        return IrRows.Original
+    if name == "header":
+        return IrRows.Header
+    raise ValueError(f"ir_rows must be one of {IR_ROWS}, got {name!r}")
+
+
+def _ir_rows_name(IrRows rows):
+    return "header" if rows == IrRows.Header else "original"
 
 
 cdef Model _model(name) except *:
@@ -97,11 +119,32 @@ def ir_response(model, objclass, double gap, double bearing, double obj_radius=0
     if objclass not in _IR_CLASSES:
         raise ValueError(f"unknown object class {objclass!r}; expected one of {sorted(_IR_CLASSES)}")
     cdef Model m = _model(model)
-    cdef double r = {"khepera": 27.5, "epuck": 35.0, "marxbot": 85.0}[model]
+    cdef double r = _RADIUS[model]
     out = np.zeros(8)
     cdef double[::1] o = out
     add_ir_response(ir_constants(m), r, <IrClass><int>_IR_CLASSES[objclass], obj_radius, gap,
                     cos(bearing), sin(bearing), &o[0])
+    return out
+
+
+def ir_reading(model, source, double gap, double bearing, obj_radius=None, rows="original"):
+    """What one object adds (uncapped) to the 8 sensors of a `model` robot in a task,
+    under the reading `rows` ("original", as the reference reads its tables, or "header").
+    `source`: "wall", "cylinder", "scylinder" or "robot" (another robot, seen through the
+    cylinder constants; obj_radius defaults to the robot's own radius); `gap` and
+    `bearing` as for ir_response."""
+    if source not in _IR_SOURCES:
+        raise ValueError(f"unknown source {source!r}; expected one of {sorted(_IR_SOURCES)}")
+    cdef Model m = _model(model)
+    cls, src = _IR_SOURCES[source]
+    if obj_radius is None:
+        obj_radius = _RADIUS[model] if source == "robot" else 0.0
+    cdef double g = ir_table_gap(ir_constants(m), src, gap, _ir_rows(rows))
+    out = np.zeros(8)
+    cdef double[::1] o = out
+    if g != np.inf:
+        add_ir_response(ir_constants(m), _RADIUS[model], <IrClass><int>cls, obj_radius, g,
+                        cos(bearing), sin(bearing), &o[0])
     return out
 
 
@@ -153,10 +196,11 @@ cdef class RobotWorld:
     def collision(self, int i):
         return collision(self.world, self.robots, self._index(i))
 
-    def infrared(self, int i):
+    def infrared(self, int i, rows="original"):
+        """Robot i's 8 capped activations, the tables read as `rows` says."""
         out = np.zeros(8)
         cdef double[::1] o = out
-        infrared(self.world, self.robots, self._index(i), &o[0])
+        infrared(self.world, self.robots, self._index(i), &o[0], _ir_rows(rows))
         return out
 
     def ground(self, int i):

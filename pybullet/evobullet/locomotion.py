@@ -14,14 +14,16 @@ Shared definitions (all per step of 4 physics sub-steps, dt = 0.0165 s):
 * ``joints_at_limit``: number of joints whose position, rescaled to [-1, 1]
   between its limits, exceeds 0.99 in absolute value.
 * ``z`` and ``pitch``: height and pitch of the torso.
-* ground contacts of the feet are measured after the physics step that the
-  reward is for (the stock code judged termination on the previous step's
-  contacts); the observation keeps the stock layout.
+* ground contacts of the feet (floor contacts only) are measured after the
+  physics step; the observation carries those of the step before, as in the
+  stock layout. The half-cheetah's fall is judged, as in the reference toolkit,
+  on the contacts of the step before too (so a thigh or shin on the floor ends
+  the episode one step after the touch); the other bodies use this step's.
 
 | env | reward | terminated when |
 |-----|--------|-----------------|
 | Hopper, Walker2D | progress | z <= 0.8 or abs(pitch) >= 1.0 |
-| HalfCheetah | progress - 0.1 joints_at_limit | z < 0.3, abs(pitch) > 1.0, or a thigh or shin touches the ground |
+| HalfCheetah | progress - 0.1 joints_at_limit | z < 0.3, abs(pitch) > 1.0, or a thigh or shin touched the ground in the step before |
 | Ant | progress + 0.01 - 0.01 mean(a^2) - 0.1 joints_at_limit | z <= 0.26 |
 | Humanoid | progress' + 1 + feet - 0.1 joints_at_limit - 0.1 angle_to_target^2 | z <= 0.78 |
 
@@ -56,6 +58,9 @@ class EvolutionStepMixin:
     reward) and ``has_fallen()``."""
 
     reward_summary = ""
+    # Whether has_fallen() sees the feet contacts of the step before (the reference's
+    # half-cheetah) or of this step.
+    falls_on_previous_contacts = False
 
     def reset(self, seed=None, options=None):
         _, info = super().reset(seed=seed, options=options)
@@ -73,7 +78,11 @@ class EvolutionStepMixin:
         self.robot.apply_action(action)
         self.scene.global_step()
         state = self.robot.calc_state()  # also updates body_xyz and joints_at_limit
-        self._update_feet_contact()
+        if self.falls_on_previous_contacts:
+            fallen = bool(self.has_fallen())
+            self._update_feet_contact()
+        else:
+            self._update_feet_contact()
 
         previous_potential = self.potential
         self.potential = self.robot.calc_potential()
@@ -83,7 +92,9 @@ class EvolutionStepMixin:
 
         terms = self.reward_terms(action, progress)
         reward = float(sum(terms.values()))
-        terminated = bool(self.has_fallen()) or not bool(np.isfinite(state).all())
+        if not self.falls_on_previous_contacts:
+            fallen = bool(self.has_fallen())
+        terminated = fallen or not bool(np.isfinite(state).all())
         self.rewards = list(terms.values())
         self.reward += reward
         return state, reward, terminated, False, {"reward_terms": terms}
@@ -134,8 +145,9 @@ class EvoWalker2DEnv(EvolutionStepMixin, Walker2DBulletEnv):
 
 class EvoHalfCheetahEnv(EvolutionStepMixin, HalfCheetahBulletEnv):
     reward_summary = ("reward = progress - 0.1 joints_at_limit; terminated when z < 0.3, "
-                      "|pitch| > 1.0 or a thigh or shin touches the ground")
+                      "|pitch| > 1.0 or a thigh or shin touched the ground in the step before")
     FORBIDDEN_CONTACTS = ("fshin", "fthigh", "bshin", "bthigh")
+    falls_on_previous_contacts = True
 
     def reward_terms(self, action, progress):
         return {"progress": progress, "joints_at_limit": self.joint_limit_cost()}
