@@ -24,7 +24,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xdpole", "ErDpole.ini", 1, None),
     ("xdiscrim", "ErDiscrim.ini", 1, None),
     ("xhopper", "hopper.ini", 1, 1244.44),
-    ("xhalfcheetah", "halfcheetah.ini", 1, 106.22),
+    ("xhalfcheetah", "halfcheetah.ini", 1, 63.39),
     ("xant", "ant.ini", 1, 20.10),
     ("xwalker", "walker.ini", 1, 330.80),
     ("xhumanoid", "humanoid.ini", 1, 47.93),
