@@ -81,3 +81,45 @@ def test_unfinished_checkpoint_without_the_queued_post_evaluation(workdir):
              bestgsol=np.zeros(23), stats=np.zeros((1, 6)))
     assert_clean_error(run_es(["-f", "test.ini", "-s", "1"], workdir), "checkpointS1.npz",
                        "lacks", "delete it")
+
+
+DISCRIM = """[ADAPT]
+environment = ErDiscrim
+maxmsteps = 0.01
+sampleSize = 2
+[POLICY]
+ntrials = 1
+nttrials = 1
+maxsteps = 20
+nhiddens = 2
+[TASK]
+"""
+
+
+@pytest.mark.parametrize("task, words", [
+    ("ir_nosie = 0.1\n", ["[TASK] ir_nosie", "ErDiscrim", "did you mean ir_noise"]),
+    ("ir_noise = -1\n", ["[TASK] ir_noise", "ir_noise must be"]),
+    ("ir_noise = nan\n", ["[TASK] ir_noise", "finite"]),
+    ("ir_noise = lots\n", ["[TASK] ir_noise = 'lots'"]),
+    ("ir_rows = sideways\n", ["[TASK] ir_rows", "original", "header"]),
+    ("clip_actions = maybe\n", ["[TASK] clip_actions = 'maybe'", "0 or 1"]),
+])
+def test_task_option_errors(workdir, task, words):
+    write_ini(workdir, DISCRIM + task)
+    assert_clean_error(run_es(["-f", "test.ini"], workdir), *words)
+
+
+def test_task_options_of_a_task_without_any(workdir):
+    write_ini(workdir, CARTPOLE + "[TASK]\nir_noise = 0.1\n")
+    assert_clean_error(run_es(["-f", "test.ini"], workdir), "[TASK] ir_noise", "CartPole-v1 takes no [TASK] options")
+
+
+def test_task_options_change_the_run(workdir):
+    """The same seed gives another run when the options change what the robot senses."""
+    fits = {}
+    for task in ("", "ir_noise = 0.2\nclip_observations = 1\n"):
+        write_ini(workdir, DISCRIM + task)
+        result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], workdir)
+        assert result.returncode == 0, result.stderr
+        fits[task] = open(f"{workdir}/S1.fit").read().split(" runtime")[0]
+    assert len(set(fits.values())) == 2
