@@ -32,7 +32,8 @@ an episode; feet is -1 when no foot touches the ground, -0.33 when both do and 0
 with one; initial joint positions are drawn from U(-0.03, 0.03) instead of
 U(-0.1, 0.1), which avoids starting in self-collision.
 
-Every episode also terminates if the observation stops being finite.
+Every episode also terminates if the observation stops being finite (the reference
+skips that check for the half-cheetah; it only matters once the simulation has blown up).
 """
 import numpy as np
 from pybullet_envs_gymnasium.gym_locomotion_envs import (
