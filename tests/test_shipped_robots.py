@@ -17,6 +17,7 @@ from conftest import ROOT, run_es
 
 SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as in S<seed>.fit)
     ("xcartpole", "cartpole.ini", 11, None),
+    *[("xcartpole", "cartpole.ini", seed, None) for seed in range(1, 11)],
     ("xacrobot", "acrobot.ini", 1, -127.00),
     ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1, 95.84),
     ("xpendulum", "pendulum.ini", 1, None),
@@ -59,3 +60,35 @@ def test_shipped_predprey_snapshots_replay_as_stored():
     assert result.returncode == 0, result.stderr[-2000:]
     assert "Best 3 predators" in result.stdout and "Average predator reward" in result.stdout
     assert "warning" not in result.stdout      # every replayed match equals its stored fitness
+
+
+# The level of the original toolkit's seed-1 robot in each folder, replayed over 20
+# episodes, and the seed of our best shipped robot that reaches it (None: none yet; the
+# folder's README says where its run stands).
+ORIGINAL_LEVEL = {
+    "xhopper": ("hopper.ini", 1750, None),
+    "xhalfcheetah": ("halfcheetah.ini", 1300, None),
+    "xant": ("ant.ini", 1600, None),
+    "xwalker": ("walker.ini", 630, None),
+    "xhumanoid": ("humanoid.ini", 1500, None),
+    "xdpole": ("ErDpole.ini", 680, None),
+    "xpendulum": ("pendulum.ini", -160, None),
+    "xacrobot": ("acrobot.ini", -90, 1),
+}
+
+
+@pytest.mark.parametrize("folder", sorted(ORIGINAL_LEVEL))
+def test_best_shipped_robot_reaches_the_originals_level_over_20_episodes(folder, tmp_path):
+    ini, level, seed = ORIGINAL_LEVEL[folder]
+    if seed is None:
+        pytest.skip(f"{folder}: no shipped robot at the original's level ({level}) yet")
+    text = open(os.path.join(ROOT, folder, ini)).read()
+    text, count = re.subn(r"(?m)^nttrials\s*=.*$", "nttrials = 20", text)
+    assert count == 1, f"{ini} sets nttrials once"
+    (tmp_path / ini).write_text(text)
+    genotype = os.path.join(ROOT, folder, f"bestgS{seed}.npy")
+    result = run_es(["-f", ini, "-s", seed, "-t", genotype], str(tmp_path), timeout=900)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "Test Episodes 20" in result.stdout
+    replayed = float(re.search(r"Postevaluation: Average Fitness (\S+)", result.stdout).group(1))
+    assert replayed >= level, (replayed, level)
