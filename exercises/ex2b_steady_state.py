@@ -19,14 +19,11 @@ best individual of the last generation is post-evaluated on 100 fresh episodes.
     python3 exercises/ex2b_steady_state.py --popsize 10 --seed 2
 """
 import argparse
-import os
-import sys
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ex2a_numpy_policy import make_policy, run_episode  # noqa: E402
+from ex2a_numpy_policy import make_policy, run_episode   # beside this script
 
 POSTEVAL_SEED_OFFSET = 100000   # post-evaluation episodes never seen during evolution
 

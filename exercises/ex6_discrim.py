@@ -33,9 +33,6 @@ NEAR_MM = 100.0        # the task's reward distance: 27.5 + 12.5 + 60 mm between
 # million steps) to get anywhere within a few million.
 SHORT_RUN_SETTINGS = {("ADAPT", "stepsize"): 0.05, ("ADAPT", "noiseStdDev"): 0.05}
 
-if BIN not in sys.path:
-    sys.path.insert(0, BIN)
-
 
 def write_experiment(path, budget, hiddens=None, architecture=None, overrides=SHORT_RUN_SETTINGS):
     """xdiscrim/ErDiscrim.ini with maxmsteps = budget (millions of steps) and the given
@@ -68,9 +65,7 @@ def evolve(ini, seed, outdir, workers=1):
 
 def make_discrim_policy(ini, genotype=None, seed=1):
     """The ErPolicy of `ini` with the genotype file loaded (or random weights from `seed`)."""
-    import config
-    import problems
-    import replay
+    from evorobotpy import config, problems, replay
     policy = problems.make_policy(config.load(ini))
     if genotype is not None:
         policy.load_genotype(replay.load_genotype_file(genotype), source=genotype)
@@ -86,7 +81,7 @@ def test_episodes(policy, seed, ntrials=None, test_noise=0.0):
     test_noise adds N(0, test_noise^2) to every infrared reading (then clipped to [0, 1]) on
     top of the task's own 0.03, to see how the robot copes with worse sensors. With 0 the
     episodes are exactly those of `es.py -t bestgS<seed>.npy`."""
-    import seeding
+    from evorobotpy import seeding
     ntrials = ntrials or (policy.nttrials if policy.nttrials > 0 else policy.ntrials)
     episode_seed = seed + seeding.POSTEVAL_OFFSET
     policy.seed_episodes(episode_seed)

@@ -23,16 +23,12 @@ import shlex
 import subprocess
 import sys
 
-sys.dont_write_bytecode = True
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-sys.path.insert(0, BIN)
 
-import config as configuration  # noqa: E402
-import plotrl  # noqa: E402
-import plotstat  # noqa: E402
-from errors import run_script  # noqa: E402
-from plotting import pyplot, show_or_save  # noqa: E402
+from evorobotpy import config as configuration, plotrl, plotstat
+from evorobotpy.errors import run_script
+from evorobotpy.plotting import pyplot, show_or_save
 
 TINY_MSTEPS = 0.004
 # tiny runs: a smaller ES population and shorter PPO rollouts, so both log several points

@@ -1,4 +1,5 @@
-"""Shared test helpers: the bin/ folder on sys.path and a way to run es.py as a user does."""
+"""Shared test helpers: run the scripts of bin/ as a user does, import an exercise script."""
+import importlib.util
 import os
 import re
 import subprocess
@@ -8,14 +9,25 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-if BIN not in sys.path:
-    sys.path.insert(0, BIN)
+EXERCISES = os.path.join(ROOT, "exercises")
 
 
 def run_script(script, args, cwd, timeout=600):
     """Run bin/<script> with `args` in `cwd`; returns the CompletedProcess (text output)."""
     return subprocess.run([sys.executable, os.path.join(BIN, script), *map(str, args)], cwd=cwd,
                           capture_output=True, text=True, timeout=timeout)
+
+
+def import_exercise(name):
+    """exercises/<name>.py imported as module `name`, by its path: the exercises are scripts,
+    not a package. Imported once; an exercise that imports another finds it if that one was
+    imported first."""
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, os.path.join(EXERCISES, name + ".py"))
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]
 
 
 def run_es(args, cwd, timeout=600):

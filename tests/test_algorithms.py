@@ -48,7 +48,7 @@ def test_sss_odd_population_is_refused(tmp_path):
 def test_sss_generation_best_is_the_real_maximum(tmp_path):
     import types
     from fake_policy import QuadraticPolicy
-    from sss import SSS
+    from evorobotpy.sss import SSS
     adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=6, noisestddev=0.1, sameenvcond=0,
                                   saveeach=60.0)
     policy = QuadraticPolicy(3, ntrials=1, nttrials=4)

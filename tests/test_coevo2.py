@@ -8,9 +8,8 @@ import shutil
 import numpy as np
 import pytest
 
-import coevo2
-import config as configuration
-import problems
+from evorobotpy import coevo2, problems
+from evorobotpy import config as configuration
 from conftest import run_es, write_ini
 
 SEED = 2

@@ -4,9 +4,9 @@ import os
 
 import pytest
 
-import config
+from evorobotpy import config
 from conftest import ROOT, write_ini
-from errors import UsageError
+from evorobotpy.errors import UsageError
 
 MINIMAL = "[ADAPT]\nenvironment = CartPole-v1\n"
 

@@ -1,4 +1,4 @@
-"""The guide cannot drift from the code: its option table is generated from bin/config.py,
+"""The guide cannot drift from the code: its option table is generated from lib/evorobotpy/config.py,
 its links resolve, and its shell commands run.
 
 Shell commands: every fenced ```sh / ```bash / ```console block of doc/*.md and README.md
@@ -9,6 +9,7 @@ install or build (pip, make, git, apt-get, ...) are recognised and skipped. Any 
 command is an error, so a typo in the guide fails here.
 """
 import configparser
+import importlib.util
 import os
 import re
 import shlex
@@ -18,10 +19,14 @@ import sys
 
 import pytest
 
+from evorobotpy import config
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOC = os.path.join(ROOT, "doc")
-sys.path.insert(0, DOC)
-import make_options  # noqa: E402
+# doc/make_options.py is a script: imported by its path
+_spec = importlib.util.spec_from_file_location("make_options", os.path.join(DOC, "make_options.py"))
+make_options = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(make_options)
 
 SHELL_LANGUAGES = {"sh", "bash", "console", "shell"}
 INSTALL_TOOLS = {"pip", "pip3", "make", "git", "source", ".", "apt-get", "apt", "sudo", "brew",
@@ -100,7 +105,6 @@ def test_options_table_matches_the_parser():
 
 
 def test_options_table_lists_every_option_with_its_default():
-    import config
     block = open(make_options.ES_DOC).read().split(make_options.BEGIN)[1].split(make_options.END)[0]
     for section, options in config.SECTIONS.items():
         assert f"#### [{section}]" in block

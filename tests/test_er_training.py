@@ -9,16 +9,12 @@ Runs are deterministic (fixed seeds, one worker), so the figures in the comments
 what these runs give; the thresholds leave room below them.
 """
 import os
-import sys
 
 import numpy as np
 
-from conftest import ROOT, fit_value, run_es, write_ini
+from conftest import fit_value, import_exercise, run_es, write_ini
 
-EXERCISES = os.path.join(ROOT, "exercises")
-if EXERCISES not in sys.path:
-    sys.path.insert(0, EXERCISES)
-import ex6_discrim  # noqa: E402
+ex6_discrim = import_exercise("ex6_discrim")
 
 # An LSTM of 10 units; larger perturbations and steps than xdpole/ErDpole.ini, and far
 # fewer pairs, so that a few million steps already show progress.
@@ -50,10 +46,7 @@ DISCRIM_BUDGET = 10
 def postevaluated(ini, seed, genotype=None):
     """Mean return over the post-evaluation episodes (those of es.py -t), run in C++:
     of the genotype file, or of the random network es.py -t shows without a file."""
-    import config
-    import problems
-    import replay
-    import seeding
+    from evorobotpy import config, problems, replay, seeding
     policy = problems.make_policy(config.load(ini))
     if genotype:
         policy.load_genotype(replay.load_genotype_file(genotype))

@@ -271,4 +271,4 @@ def test_human_mode_without_a_display_says_so(monkeypatch):
 
 def test_renderworld_is_loaded_once():
     import sys
-    assert load_renderworld() is load_renderworld() is sys.modules["renderWorld"]
+    assert load_renderworld() is load_renderworld() is sys.modules["evorobotpy.renderworld"]

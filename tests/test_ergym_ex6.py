@@ -7,12 +7,9 @@ import sys
 
 import pytest
 
-from conftest import ROOT
+from conftest import EXERCISES, ROOT, import_exercise
 
-EXERCISES = os.path.join(ROOT, "exercises")
-if EXERCISES not in sys.path:
-    sys.path.insert(0, EXERCISES)
-import ex6_discrim  # noqa: E402
+ex6_discrim = import_exercise("ex6_discrim")
 
 
 def test_experiment_file_is_the_shipped_one_with_the_changes(tmp_path):

@@ -39,9 +39,9 @@ def digest():
 def test_portable_and_avx2_builds_agree_bit_for_bit():
     env = dict(os.environ, EVONET_NO_AVX2="1")
     here = os.path.dirname(os.path.abspath(__file__))
-    code = f"import sys; sys.path.insert(0, {here!r}); import test_evonet_isa_builds as t; print(t.digest())"
-    child = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                           check=True)
+    code = "import test_evonet_isa_builds as t; print(t.digest())"   # run in tests/
+    child = subprocess.run([sys.executable, "-c", code], cwd=here, env=env, capture_output=True,
+                           text=True, check=True)
     assert child.stdout.strip() == digest()
 
 

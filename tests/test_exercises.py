@@ -8,13 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXERCISES = os.path.join(ROOT, "exercises")
-if EXERCISES not in sys.path:
-    sys.path.insert(0, EXERCISES)
+from conftest import EXERCISES, ROOT, import_exercise
 
-import ex2a_numpy_policy as ex2a  # noqa: E402
-import ex2b_steady_state as ex2b  # noqa: E402
+ex2a = import_exercise("ex2a_numpy_policy")
+ex2b = import_exercise("ex2b_steady_state")
 
 NUMBER = r"([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)"
 
@@ -46,7 +43,7 @@ def test_ex1_prints_spaces_and_random_steps():
 
 
 def ex1_env_ids():
-    import ex1_spaces
+    ex1_spaces = import_exercise("ex1_spaces")
     return ex1_spaces.CLASSIC_CONTROL + ex1_spaces.PYBULLET
 
 

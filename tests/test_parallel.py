@@ -68,8 +68,7 @@ def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
 
 
 def test_batches_send_the_long_job_alone_first_then_shrink():
-    sys.path.insert(0, BIN)
-    from evaluation import HELD_BATCHES, Batches, Job, dispatch
+    from evorobotpy.evaluation import HELD_BATCHES, Batches, Job, dispatch
     jobs = [Job(3, 0)] + [Job(1, i) for i in range(1, 41)]      # post-evaluation + 40 samples
     batches = Batches(jobs, workers=2)
     first, places = batches.next()
@@ -92,6 +91,5 @@ def test_batches_send_the_long_job_alone_first_then_shrink():
 
 
 def test_dispatch_of_no_jobs_returns_nothing():
-    sys.path.insert(0, BIN)
-    from evaluation import dispatch
+    from evorobotpy.evaluation import dispatch
     assert dispatch([], 2, None, None) == []

@@ -1,4 +1,4 @@
-"""renderWorld: the offscreen canvas against hand-computed pixels, the file outputs, and the
+"""evorobotpy.renderworld: the offscreen canvas against hand-computed pixels, the file outputs, and the
 pyglet window under Xvfb (reading its pixels back)."""
 import importlib.util
 import os
@@ -10,9 +10,7 @@ import textwrap
 import numpy as np
 import pytest
 
-BIN = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bin")
-sys.path.insert(0, BIN)
-import renderWorld as rw  # noqa: E402
+from evorobotpy import renderworld as rw
 
 H = rw.HEIGHT
 WHITE, RED, GREEN, BLUE, GREY = (255, 255, 255), (255, 0, 0), (0, 255, 0), (0, 0, 255), (128, 128, 128)
@@ -167,12 +165,9 @@ def test_renderer_without_window_records(tmp_path):
 # --- the pyglet window under Xvfb --------------------------------------------------
 
 WINDOW_SCRIPT = textwrap.dedent("""
-    import sys
     import numpy as np
-    sys.path.insert(0, sys.argv[1])
-    sys.path.insert(0, sys.argv[2])
-    import renderWorld as rw
-    from test_render import known_frame, known_objects
+    from evorobotpy import renderworld as rw
+    from test_render import known_frame, known_objects   # run in tests/
     renderer = rw.Renderer(window=True)
     renderer.update(known_objects(), "", [1.0, -0.5], [0.25], [0.5] * 4)
     pixels = renderer.window.read_pixels(renderer.last_frame)
@@ -211,7 +206,7 @@ def test_window_shows_the_canvas_under_xvfb(xvfb_display):
     env = dict(os.environ, DISPLAY=xvfb_display)
     env.pop("WAYLAND_DISPLAY", None)
     tests_dir = os.path.dirname(os.path.abspath(__file__))
-    proc = subprocess.run([sys.executable, "-c", WINDOW_SCRIPT, BIN, tests_dir], env=env,
+    proc = subprocess.run([sys.executable, "-c", WINDOW_SCRIPT], cwd=tests_dir, env=env,
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "window-ok" in proc.stdout

@@ -15,9 +15,9 @@ except ImportError as err:
     pytest.skip(f"the rl extra is not installed ({err}); pip install torch==2.13.0 && "
                 f"pip install -e '.[rl]'", allow_module_level=True)
 
-import rl
+from evorobotpy import rl
 from conftest import run_script
-from errors import UsageError
+from evorobotpy.errors import UsageError
 
 # PPO settings that solve CartPole-v1 in few steps (8 environments, short rollouts,
 # many epochs): with seed 1 the deterministic policy already returns 500 after 20k steps.

@@ -56,7 +56,7 @@ def test_plotrl_rejects_a_csv_without_the_columns(tmp_path):
 
 
 def test_plotrl_skips_rows_before_the_first_episode(tmp_path):
-    import plotrl
+    from evorobotpy import plotrl
     (tmp_path / "progress.csv").write_text(
         "time/total_timesteps,rollout/ep_rew_mean,time/fps\n"
         "100,,50\n200,12.5,50\n300,20,50\n")
@@ -66,8 +66,7 @@ def test_plotrl_skips_rows_before_the_first_episode(tmp_path):
 def test_er_task_names_map_to_their_gymnasium_ids(tmp_path, monkeypatch):
     """ErDiscrim -> ErDiscrim-v0, registered when a provider module (ergym) is imported."""
     import gymnasium as gym
-    import envnames
-    import rl
+    from evorobotpy import envnames, rl
     (tmp_path / "fake_er_provider.py").write_text(
         "import gymnasium as gym\n"
         "gym.register('ErDiscrim-v0', entry_point='gymnasium.envs.classic_control:CartPoleEnv')\n")

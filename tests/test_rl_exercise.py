@@ -14,7 +14,7 @@ except ImportError as err:
     pytest.skip(f"the rl extra is not installed ({err}); pip install torch==2.13.0 && "
                 f"pip install -e '.[rl]'", allow_module_level=True)
 
-import plotrl  # noqa: E402
+from evorobotpy import plotrl  # noqa: E402
 
 EXERCISE = os.path.join(ROOT, "exercises", "ex7_es_vs_ppo.py")
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fake_policy import QuadraticPolicy
-from salimans import Adam, Salimans, centered_ranks
+from evorobotpy.salimans import Adam, Salimans, centered_ranks
 
 
 def make_config(**adapt):

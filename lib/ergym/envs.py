@@ -12,7 +12,7 @@ generator (the first unseeded reset seeds it from a fresh `np_random`). Everythi
 random in a task (start states, sensor noise) comes from that generator, so the same
 seed and actions give the same episode.
 
-Rendering uses the toolkit's drawing code (bin/renderWorld.py, loaded by
+Rendering uses the toolkit's drawing code (evorobotpy.renderworld, loaded by
 `ergym._renderworld`): "rgb_array" returns the frame of renderWorld's Canvas (the
 task's drawing records plus bars for the observation, in red, and the last action,
 in blue); "human" shows the same frames in a pyglet window, paced at

@@ -74,7 +74,7 @@ def main():
     slow, slow_wall, s1 = measure(episodes // 4, lambda: python_loop(env, n, done))
     env, n, done = setup(1)
     fast, fast_wall, s2 = measure(episodes, lambda: env.run_episode(n, 500)[1])
-    print(f"ErDiscrim, LSTM 8-10-2, maxsteps 500, Xavier-initialised policy")
+    print("ErDiscrim, LSTM 8-10-2, maxsteps 500, Xavier-initialised policy")
     print(f"  per-step Python loop: {slow:12,.0f} steps/CPU-s ({slow_wall:,.0f} wall)  "
           f"{s1} steps  {slow / REFERENCE_STEPS_PER_S:.2f}x reference")
     print(f"  run_episode (C++):    {fast:12,.0f} steps/CPU-s ({fast_wall:,.0f} wall)  "

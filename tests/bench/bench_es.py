@@ -12,16 +12,16 @@ import io
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # CPU time of one thread, like the episodes
-import sys  # noqa: E402
-import tempfile
-import time
-import types
+import runpy  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+import types  # noqa: E402
+
+from evorobotpy.salimans import Salimans  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [os.path.join(HERE, "..", "..", "bin"), os.path.join(HERE, "..")]
-
-from fake_policy import QuadraticPolicy  # noqa: E402
-from salimans import Salimans  # noqa: E402
+# the tests' policy whose rollout costs nothing (tests/ is not a package: read by path)
+QuadraticPolicy = runpy.run_path(os.path.join(HERE, "..", "fake_policy.py"))["QuadraticPolicy"]
 
 
 def per_generation_ms(nparams, pairs=20, generations=10):

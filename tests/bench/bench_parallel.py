@@ -27,12 +27,10 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "bin"))
 
-import config as configuration  # noqa: E402
-import evaluation  # noqa: E402
-import problems  # noqa: E402
-from salimans import Salimans  # noqa: E402
+from evorobotpy import config as configuration
+from evorobotpy import evaluators, problems
+from evorobotpy.salimans import Salimans
 
 SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini")]
 TRAINED = "centroidS1.npy"
@@ -56,7 +54,7 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
     policy.reset(seed)
     if trained:
         load_trained(policy, trained)
-    evaluator = evaluation.make_evaluator(cfg, policy, workers)
+    evaluator = evaluators.make_evaluator(cfg, policy, workers)
     episode_seconds = []
     run = evaluator.run
 

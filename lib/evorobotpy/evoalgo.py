@@ -19,10 +19,10 @@ import time
 
 import numpy as np
 
-import files
-import seeding
-from errors import UsageError
-from evaluation import Context, Job, SerialEvaluator
+from evorobotpy import files
+from evorobotpy import seeding
+from evorobotpy.errors import UsageError
+from evorobotpy.evaluation import Context, Job, SerialEvaluator
 
 NO_FITNESS = -999999999.0
 

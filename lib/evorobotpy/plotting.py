@@ -1,5 +1,5 @@
 """Shared by the plot scripts: show a figure where a display exists, else save a PNG."""
-import display
+from evorobotpy import display
 
 
 def pyplot():

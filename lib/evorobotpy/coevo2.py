@@ -27,12 +27,12 @@ import sys
 
 import numpy as np
 
-import files
-import seeding
-from errors import UsageError
-from evaluation import Job
-from evoalgo import EvoAlgo
-from salimans import WEIGHT_DECAY, Adam, centered_ranks
+from evorobotpy import files
+from evorobotpy import seeding
+from evorobotpy.errors import UsageError
+from evorobotpy.evaluation import Job
+from evorobotpy.evoalgo import EvoAlgo
+from evorobotpy.salimans import WEIGHT_DECAY, Adam, centered_ranks
 
 PREDATORS, PREY = 0, 1
 SIDE_NAMES = ("predators", "prey")
@@ -88,11 +88,6 @@ class Coevo2(EvoAlgo):
         self.sigma = a.noisestddev
         self.match_seed = match_seed(seed)
         super().__init__(policy, config, seed, outdir, evaluator)
-
-    @staticmethod
-    def run_test(config, args):
-        import coevo2_replay
-        coevo2_replay.run(config, args)
 
     # --- state -----------------------------------------------------------------------
     def start(self):

@@ -7,7 +7,7 @@
 import importlib
 import sys
 
-from errors import UsageError
+from evorobotpy.errors import UsageError
 
 ER_TASKS = ("ErDiscrim", "ErDpole", "ErPredprey")
 RENAMED_IDS = {"CartPole-v0": "CartPole-v1", "Acrobot-v0": "Acrobot-v1", "Pendulum-v0": "Pendulum-v1"}

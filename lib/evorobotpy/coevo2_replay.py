@@ -15,13 +15,13 @@ import re
 
 import numpy as np
 
-import coevo2
-import display
-import files
-import evaluation
-import problems
-import replay
-from errors import UsageError
+from evorobotpy import coevo2
+from evorobotpy import display
+from evorobotpy import files
+from evorobotpy import evaluation, evaluators
+from evorobotpy import problems
+from evorobotpy import replay
+from evorobotpy.errors import UsageError
 
 USAGE = ("coevo2 test commands: -t P-<g>[-<k>] (render the best k predators against the best k "
          "prey of generation g), p-<g>[-<k>] (the same as a table), m-<g>-<step> (master "
@@ -113,7 +113,7 @@ class Arena:
     def play(self, predators, prey):
         """Predator reward of every (predator, prey) pair: a len(predators) x len(prey) matrix."""
         if self.evaluator is None:
-            self.evaluator = evaluation.make_evaluator(self.config, self.policy, self.workers)
+            self.evaluator = evaluators.make_evaluator(self.config, self.policy, self.workers)
             self.evaluator.set_context(evaluation.Context(self.seed))
         results = self.evaluator.run(coevo2.match_jobs(self.episode_seed, predators, prey))
         return np.array([r.fitness for r in results]).reshape(len(predators), len(prey))
@@ -167,9 +167,9 @@ def best_against_best(arena, args, g, k, render):
 
 
 def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
-    import renderWorld
+    from evorobotpy import renderworld
     recorder = replay.make_recorder(args.video) if args.video else None
-    renderer = renderWorld.Renderer(window=display.available(), recorder=recorder)
+    renderer = renderworld.Renderer(window=display.available(), recorder=recorder)
     policy, results = arena.policy, np.empty((len(predators), len(prey)))
     try:
         for a, predator in enumerate(predators):
@@ -212,7 +212,7 @@ def master_tournament(arena, args, g, step):
 
 
 def plot_tournament(args, g, step, rows):
-    import plotting
+    from evorobotpy import plotting
     plt = plotting.pyplot()
     plt.figure(figsize=(7, 4))
     plt.plot(rows[:, 0], rows[:, 1], "r-o", label=f"gen {g} predators: mean reward")

@@ -9,7 +9,7 @@ import tempfile
 
 import numpy as np
 
-from errors import UsageError
+from evorobotpy.errors import UsageError
 
 
 def _atomic_write_bytes(path, data):

@@ -10,7 +10,7 @@ import dataclasses
 import difflib
 import os
 
-from errors import UsageError
+from evorobotpy.errors import UsageError
 
 
 @dataclasses.dataclass(frozen=True)

@@ -11,8 +11,8 @@ import pickle
 
 import numpy as np
 
-import seeding
-from evoalgo import EvoAlgo
+from evorobotpy import seeding
+from evorobotpy.evoalgo import EvoAlgo
 
 FULL_COVARIANCE_LIMIT = 1000
 

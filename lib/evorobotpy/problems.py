@@ -6,9 +6,9 @@ module named by `[ADAPT] import`, if any).
 """
 import importlib
 
-from envnames import ER_TASKS, resolve_gym_id
-from errors import UsageError
-from policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
+from evorobotpy.envnames import ER_TASKS, resolve_gym_id
+from evorobotpy.errors import UsageError
+from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
 
 ER_ROBOTS = {"ErDiscrim": 1, "ErDpole": 1, "ErPredprey": 2}
 BULLET_PROVIDERS = ("evobullet", "pybullet_envs_gymnasium", "balance_bot")   # PyBullet robots

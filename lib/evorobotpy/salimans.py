@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-import files
-import seeding
-from evaluation import Job, perturbed
-from evoalgo import EvoAlgo
+from evorobotpy import files
+from evorobotpy import seeding
+from evorobotpy.evaluation import Job, perturbed
+from evorobotpy.evoalgo import EvoAlgo
 
 ADAM_BETA1, ADAM_BETA2, ADAM_EPSILON = 0.9, 0.999, 1e-8
 WEIGHT_DECAY = 0.005

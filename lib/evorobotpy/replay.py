@@ -6,10 +6,10 @@ a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherw
 """
 import os
 
-import display
-import files
-import seeding
-from errors import UsageError
+from evorobotpy import display
+from evorobotpy import files
+from evorobotpy import seeding
+from evorobotpy.errors import UsageError
 
 
 def load_genotype_file(path):
@@ -29,19 +29,19 @@ class PngRecorder:
         self.frame = frame
 
     def close(self):
-        import renderWorld
+        from evorobotpy import renderworld
         if self.frame is None:
             raise UsageError("nothing was rendered to save")
-        renderWorld.save_png(self.frame, self.path)
+        renderworld.save_png(self.frame, self.path)
 
 
 def make_recorder(path):
     """-o FILE: .gif or .mp4 record every frame, .png keeps the last one."""
-    import renderWorld
+    from evorobotpy import renderworld
     if path.lower().endswith(".png"):
         return PngRecorder(path)
     try:
-        return renderWorld.FrameRecorder(path, fps=30)
+        return renderworld.FrameRecorder(path, fps=30)
     except (ValueError, RuntimeError) as err:
         raise UsageError(f"cannot record to {path}: {err}") from None
 
@@ -69,10 +69,10 @@ def run(config, args):
     """es.py -t / -T: build the problem with the right rendering and replay.
 
     -t shows the world: the Gymnasium window (or its frames when recording), or for the
-    Er tasks the world drawn by renderWorld. -T shows the network's bars instead.
+    Er tasks the world drawn by renderworld. -T shows the network's bars instead.
     """
-    import problems
-    import renderWorld
+    from evorobotpy import problems
+    from evorobotpy import renderworld
     path = os.path.join(args.outdir, args.testfile) if args.testfile else None
     recorder = make_recorder(args.video) if args.video else None
     is_er = config.adapt.environment in problems.ER_TASKS
@@ -88,7 +88,7 @@ def run(config, args):
         def watcher(trial, step, reward, total):
             recorder.append(policy.env.render())
     elif drawn_by_us:     # Er worlds and -T bars: renderWorld draws, in a window and/or a file
-        renderer = closing = renderWorld.Renderer(window=display.available(), recorder=recorder)
+        renderer = closing = renderworld.Renderer(window=display.available(), recorder=recorder)
 
         def watcher(trial, step, reward, total):
             objs = None

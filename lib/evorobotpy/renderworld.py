@@ -23,7 +23,7 @@ import os
 
 import numpy as np
 
-import display
+from evorobotpy import display
 
 WIDTH, HEIGHT = 610, 510
 RECORD_SIZE = 10

@@ -11,8 +11,8 @@ tasks, which read and write the same buffers and can run a whole episode in C++)
 import numpy as np
 
 import net
-import seeding
-from errors import UsageError
+from evorobotpy import seeding
+from evorobotpy.errors import UsageError
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
 DISPLAY_DOUBLES = 1000      # room for 100 drawing records of an Er task

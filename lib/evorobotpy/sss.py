@@ -8,9 +8,9 @@ better half: rank P/2 + i <- rank i + N(0, noiseStdDev^2). With P = 2 this is a
 """
 import numpy as np
 
-import seeding
-from errors import UsageError
-from evoalgo import EvoAlgo
+from evorobotpy import seeding
+from evorobotpy.errors import UsageError
+from evorobotpy.evoalgo import EvoAlgo
 
 
 class SSS(EvoAlgo):

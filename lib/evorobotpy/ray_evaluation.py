@@ -7,10 +7,9 @@ existing cluster (`ray start --head` on one machine, `ray start --address=...` o
 others); without it a local Ray instance starts with one CPU per worker.
 """
 import dataclasses
-import os
 
-from errors import UsageError
-from evaluation import Scratch, WorkerError, dispatch, run_job
+from evorobotpy.errors import UsageError
+from evorobotpy.evaluation import Scratch, WorkerError, dispatch, run_job
 
 
 def _import_ray():
@@ -24,19 +23,15 @@ def _import_ray():
 class RayEvaluator:
     def __init__(self, config, workers, address=""):
         ray = self.ray = _import_ray()
-        bin_folder = os.path.dirname(os.path.abspath(__file__))
         if not ray.is_initialized():
             options = {"address": address} if address else {"num_cpus": workers}
-            # actors import our modules (policy, problems, ...) from bin/
-            ray.init(include_dashboard=False, log_to_driver=False,
-                     runtime_env={"env_vars": {"PYTHONPATH": bin_folder}}, **options)
+            # actors import evorobotpy as installed on their node (pip install evorobotpy)
+            ray.init(include_dashboard=False, log_to_driver=False, **options)
 
         @ray.remote(num_cpus=1)
         class Worker:
             def __init__(self, config):
-                import sys
-                sys.path.insert(0, bin_folder)
-                import problems
+                from evorobotpy import problems
                 self.policy = problems.make_policy(config)
                 self.scratch = Scratch(self.policy.nparams)
                 self.context = None

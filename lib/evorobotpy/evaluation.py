@@ -11,14 +11,13 @@ import collections
 import dataclasses
 import multiprocessing
 import multiprocessing.connection
-import os
 import time
 import traceback
 
 import numpy as np
 
-import seeding
-from errors import UsageError
+from evorobotpy import problems, seeding
+from evorobotpy.errors import UsageError
 
 
 @dataclasses.dataclass
@@ -108,7 +107,6 @@ class WorkerError(UsageError):
 
 
 def _worker_main(connection, config):
-    import problems
     try:
         policy = problems.make_policy(config)
         context, scratch = None, Scratch(policy.nparams)
@@ -258,15 +256,3 @@ class ProcessEvaluator:
             if process.is_alive():
                 process.kill()
         self.connections, self.processes = [], []
-
-
-def make_evaluator(config, policy, workers):
-    """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per core (processes backend)."""
-    if config.adapt.backend == "ray":
-        from ray_evaluation import RayEvaluator
-        return RayEvaluator(config, workers or os.cpu_count() or 1, config.adapt.ray_address)
-    if workers == 0:
-        workers = os.cpu_count() or 1
-    if workers == 1:
-        return SerialEvaluator(policy)
-    return ProcessEvaluator(config, workers)

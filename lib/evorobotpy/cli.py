@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Train or test a robot policy. Run from an experiment folder, e.g.
+
+    python3 ../bin/es.py -f acrobot.ini -s 11        evolve with seed 11
+    python3 ../bin/es.py -f acrobot.ini -t bestgS11.npy    replay the best robot
+
+Flags:
+  -f FILE    the experiment's .ini file (required)
+  -s SEED    random seed, default 1 (evolution needs a seed > 0)
+  -n N       replications: seeds SEED, SEED+1, ..., SEED+N-1
+  -a ALGO    algorithm, overrides [ADAPT] algo (Salimans, SSS, ssshc, CMAES, coevo2)
+  -t [FILE]  test: replay FILE (a bestgS/bestS/centroidS .npy), or a random policy;
+             coevo2: -t P-<g>-<k>, p-<g>-<k>, m-<g>-<step> or c-<file>-<file> (doc/algorithms.md)
+  -T [FILE]  as -t, showing the network's activations instead of the world
+  -d DIR     folder for the output files (and for -t's FILE), default the current one
+  -o VIDEO   with -t/-T: also write the test episodes to VIDEO (.gif or .mp4)
+  -w N       worker processes, overrides [ADAPT] workers (0: one per core)
+"""
+import importlib
+import os
+
+from evorobotpy import config as configuration
+from evorobotpy.errors import UsageError, run_script
+
+ALGORITHMS = {           # name -> (module, class) in this package
+    "Salimans": ("salimans", "Salimans"),
+    "SSS": ("sss", "SSS"),
+    "ssshc": ("sss", "HillClimber"),
+    "CMAES": ("cmaes", "CMAES"),
+    "coevo2": ("coevo2", "Coevo2"),
+}
+# algorithms whose -t/-T commands are not replay.run's: name -> module with a run(config, args)
+TEST_MODES = {"coevo2": "coevo2_replay"}
+
+VALUE_FLAGS = {"-f": "inifile", "-s": "seed", "-n": "replications", "-a": "algo", "-d": "outdir",
+               "-o": "video", "-w": "workers"}
+TEST_FLAGS = {"-t": 1, "-T": 2}
+
+
+class Arguments:
+    inifile = None
+    seed = 1
+    replications = 1
+    algo = None
+    outdir = "."
+    video = None
+    workers = None
+    test = 0            # 0 evolve, 1 test showing the world, 2 test showing the network
+    testfile = None
+
+
+def parse_arguments(argv):
+    args = Arguments()
+    i = 0
+    while i < len(argv):
+        flag = argv[i]
+        if flag in VALUE_FLAGS:
+            if i + 1 >= len(argv):
+                raise UsageError(f"{flag} needs a value (see es.py -h)")
+            setattr(args, VALUE_FLAGS[flag], argv[i + 1])
+            i += 2
+        elif flag in TEST_FLAGS:
+            args.test = TEST_FLAGS[flag]
+            if i + 1 < len(argv) and not argv[i + 1].startswith("-"):
+                args.testfile = argv[i + 1]
+                i += 1
+            i += 1
+        else:
+            raise UsageError(f"unrecognised argument {flag!r} (see es.py -h)")
+    for name in ("seed", "replications", "workers"):
+        value = getattr(args, name)
+        try:
+            setattr(args, name, None if value is None else int(value))
+        except ValueError:
+            raise UsageError(f"-{name[0]} expects an integer, got {value!r}") from None
+    if args.inifile is None:
+        raise UsageError("no experiment given: use -f FILE.ini (see es.py -h)")
+    if not args.test and args.seed <= 0:
+        raise UsageError(f"evolution needs a seed greater than 0 (got -s {args.seed})")
+    if args.replications < 1:
+        raise UsageError("-n expects at least 1 replication")
+    if args.video and not args.test:
+        raise UsageError("-o records test episodes: use it with -t or -T")
+    return args
+
+
+def algorithm_class(name):
+    if name not in ALGORITHMS:
+        raise UsageError(f"unknown algorithm {name!r}; choose one of {', '.join(ALGORITHMS)}")
+    module, cls = ALGORITHMS[name]
+    return getattr(importlib.import_module(f"evorobotpy.{module}"), cls)
+
+
+def main(argv):
+    if not argv or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    args = parse_arguments(argv)
+    config = configuration.load(args.inifile)
+    algo_name = args.algo or config.adapt.algo
+    algo = algorithm_class(algo_name)
+    if not os.path.isdir(args.outdir):
+        raise UsageError(f"the output folder {args.outdir} does not exist")
+    print(f"Environment {config.adapt.environment} nreplications {args.replications} "
+          f"maxmsteps {config.adapt.maxmsteps:g}m")
+    if args.test:
+        tester = importlib.import_module(f"evorobotpy.{TEST_MODES.get(algo_name, 'replay')}")
+        tester.run(config, args)
+        return 0
+    from evorobotpy import evaluators, problems
+    policy = problems.make_policy(config)
+    print(policy.describe())
+    workers = config.adapt.workers if args.workers is None else args.workers
+    evaluator = evaluators.make_evaluator(config, policy, workers)
+    try:
+        for replication in range(args.replications):
+            seed = args.seed + replication
+            policy.reset(seed)
+            algo(policy, config, seed, args.outdir, evaluator).run()
+    finally:
+        evaluator.close()
+    return 0
+
+
+def limit_blas_threads():
+    """One BLAS thread per process, unless the user set a number: the worker processes
+    are the parallelism, and BLAS thread pools in them (and in the master, for the ES
+    step's small matrix products) would only compete for the cores and spin between
+    calls. Takes effect only before numpy is first imported."""
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+
+
+def run():
+    """The command line (bin/es.py, python -m evorobotpy): exits with main's status."""
+    limit_blas_threads()
+    run_script(main, "es.py", on_interrupt="interrupted (the last checkpoint is kept; run again to resume)")

@@ -1,0 +1,35 @@
+#!/usr/bin/env python3
+"""Average post-evaluated fitness over the replications in this folder.
+
+Reads the bestgfit of every S<seed>.fit file here, prints mean and standard deviation,
+and writes the values, one per line, to <folder name>.st (for statistical tests).
+"""
+import glob
+import os
+
+import numpy as np
+
+from evorobotpy.errors import run_script
+
+
+def bestgfit(path):
+    tokens = open(path).read().split()
+    return float(tokens[tokens.index("bestgfit") + 1])
+
+
+def main():
+    paths = sorted(p for p in glob.glob("S*.fit"))
+    if not paths:
+        print("plotave.py: no S*.fit file here; run it in an experiment folder after es.py -n N")
+        return 2
+    values = np.array([bestgfit(p) for p in paths])
+    print(f"Average Generalization: {values.mean():.2f} +-{values.std():.2f} ({len(paths)} S*.fit files)")
+    out = os.path.basename(os.getcwd()) + ".st"
+    with open(out, "w") as f:
+        f.writelines(f"{v:f}\n" for v in values)
+    return 0
+
+
+def run():
+    """The command line (plotave.py): exits with main's status."""
+    run_script(lambda argv: main(), "plotave.py", catch=(OSError, ValueError, IndexError))

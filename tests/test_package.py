@@ -1,0 +1,99 @@
+"""The Python side is one package, `evorobotpy`, reached by import: no module edits the
+import path, its modules import each other without cycles (lazy imports included), the
+scripts of bin/ are thin, and `python -m evorobotpy` is bin/es.py."""
+import ast
+import os
+import subprocess
+import sys
+
+import evorobotpy
+from conftest import ROOT, run_es, write_ini
+
+PACKAGE = os.path.dirname(evorobotpy.__file__)
+PATH_EDITS = ("sys.path.insert", "sys.path.append", "sys.path[", "sys.path +=", "PYTHONPATH")
+
+
+def tracked_files(*patterns):
+    out = subprocess.run(["git", "ls-files", *patterns], cwd=ROOT, capture_output=True, text=True)
+    return [os.path.join(ROOT, p) for p in out.stdout.split()]
+
+
+def test_nothing_edits_the_import_path():
+    files = tracked_files("*.py", "*.md", "*.ini", "Makefile", ".ci/run")
+    if not files:
+        files = [os.path.join(d, f) for d, _, names in os.walk(ROOT) if "venv" not in d
+                 for f in names if f.endswith((".py", ".md"))]
+    me = os.path.abspath(__file__)
+    offenders = [(os.path.relpath(path, ROOT), edit) for path in files if path != me
+                 for edit in PATH_EDITS if edit in open(path, encoding="utf-8").read()]
+    assert offenders == []
+
+
+def package_imports(path):
+    """The evorobotpy modules that the module at `path` imports, wherever the import is."""
+    found = set()
+    for node in ast.walk(ast.parse(open(path).read())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("evorobotpy.")}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("evorobotpy"):
+            if node.module == "evorobotpy":      # from evorobotpy import config, files
+                found |= {f"evorobotpy.{a.name}" for a in node.names}
+            else:
+                found.add(node.module)
+    return found
+
+
+def test_the_package_has_no_import_cycles():
+    modules = {f"evorobotpy.{name[:-3]}": os.path.join(PACKAGE, name)
+               for name in os.listdir(PACKAGE) if name.endswith(".py") and name != "__init__.py"}
+    graph = {name: package_imports(path) & set(modules) for name, path in modules.items()}
+    done, active = set(), []
+
+    def visit(name):
+        assert name not in active, "import cycle: " + " -> ".join(active[active.index(name):] + [name])
+        if name in done:
+            return
+        active.append(name)
+        for other in sorted(graph[name]):
+            visit(other)
+        active.pop()
+        done.add(name)
+
+    for name in sorted(graph):
+        visit(name)
+
+
+def test_scripts_in_bin_are_thin():
+    for path in tracked_files("bin/*.py") or []:
+        if path.endswith("testnet.py"):     # the network demo: a script over `net` itself
+            continue
+        code = [line for line in open(path) if line.strip() and not line.startswith("#")]
+        assert len(code) <= 8, f"{path} has {len(code)} lines"
+        assert "from evorobotpy." in "".join(code)
+
+
+def test_importing_the_package_loads_no_numpy():
+    # the command line sets its BLAS thread limits before numpy is first imported
+    code = "import sys, evorobotpy, evorobotpy.cli; print('numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_python_m_evorobotpy_is_es_py(workdir):
+    write_ini(workdir, "[ADAPT]\nenvironment = CartPole-v1\nmaxmsteps = 0.003\nsampleSize = 4\n"
+                       "[POLICY]\nntrials = 1\nnttrials = 2\nmaxsteps = 100\nnhiddens = 3\n")
+    script = run_es(["-f", "test.ini", "-s", "2", "-w", "1"], workdir)
+    stat = open(os.path.join(workdir, "statS2.npy"), "rb").read()
+    os.remove(os.path.join(workdir, "checkpointS2.npz"))
+    module = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "test.ini", "-s", "2", "-w", "1"],
+                            cwd=workdir, capture_output=True, text=True, timeout=300)
+    assert script.returncode == module.returncode == 0, script.stderr + module.stderr
+    strip = [line for line in script.stdout.splitlines() if not line.startswith("Simulation time")]
+    assert strip == [line for line in module.stdout.splitlines() if not line.startswith("Simulation time")]
+    assert open(os.path.join(workdir, "statS2.npy"), "rb").read() == stat
+    helps = [subprocess.run(command, cwd=workdir, capture_output=True, text=True).stdout for command in
+             ([sys.executable, os.path.join(ROOT, "bin", "es.py")], [sys.executable, "-m", "evorobotpy"])]
+    assert helps[0] == helps[1] and "-f FILE" in helps[0]
+    bad = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "missing.ini"], cwd=workdir,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and bad.stderr == "es.py: error: the .ini file missing.ini does not exist\n"
