@@ -1,6 +1,6 @@
 # Two commands set everything up on a fresh machine (Python >= 3.10, a C++ compiler, make):
 #   make demo   installs into ./venv, evolves a CartPole controller (xcartpole/, seed 1) and replays it
-#   make test   installs into ./venv and runs the test suite
+#   make test   installs into ./venv and runs the test suite, then the installed-wheel test
 VENV ?= venv
 PYTHON = $(VENV)/bin/python
 SOURCES = setup.py pyproject.toml $(shell find lib -name '*.cpp' -o -name '*.h' -o -name '*.pyx' -o -name '*.pxd')
@@ -22,6 +22,8 @@ demo: install
 
 test: install
 	$(PYTHON) -m pytest
+	# slow: builds a wheel, installs it in a fresh venv and uses it from an empty folder
+	$(PYTHON) -m pytest -m slow tests/test_wheel.py
 
 bench: install
 	for b in tests/bench/bench_*.py; do $(PYTHON) $$b; done

@@ -48,14 +48,14 @@ def test_sss_odd_population_is_refused(tmp_path):
 def test_sss_generation_best_is_the_real_maximum(tmp_path):
     import types
     from fake_policy import QuadraticPolicy
+    from evorobotpy.runner import Runner
     from evorobotpy.sss import SSS
     adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=6, noisestddev=0.1, sameenvcond=0,
                                   saveeach=60.0)
     policy = QuadraticPolicy(3, ntrials=1, nttrials=4)
-    algo = SSS(policy, types.SimpleNamespace(adapt=adapt, path="t.ini"), seed=3, outdir=str(tmp_path))
-    algo.start()
-    algo.population += np.random.default_rng(0).standard_normal(algo.population.shape)
-    before = algo.population.copy()
+    algo = Runner(SSS, policy, types.SimpleNamespace(adapt=adapt, path="t.ini"), seed=3, outdir=str(tmp_path))
+    algo.optimizer.population += np.random.default_rng(0).standard_normal(algo.optimizer.population.shape)
+    before = algo.optimizer.population.copy()
     algo.generation_count = 0
     row, _ = algo.run_one_generation()
     fitness = [policy.fitness(x) for x in before]
@@ -63,5 +63,5 @@ def test_sss_generation_best_is_the_real_maximum(tmp_path):
     assert row[3] == pytest.approx(max(fitness))
     assert policy.seeds[6][1] == 4                       # post-evaluation uses nttrials episodes
     for i in range(3):                                   # better half kept, worse half replaced
-        assert np.array_equal(algo.population[order[i]], before[order[i]])
-        assert not np.array_equal(algo.population[order[3 + i]], before[order[3 + i]])
+        assert np.array_equal(algo.optimizer.population[order[i]], before[order[i]])
+        assert not np.array_equal(algo.optimizer.population[order[3 + i]], before[order[3 + i]])

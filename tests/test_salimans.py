@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fake_policy import QuadraticPolicy
+from evorobotpy.runner import Runner
 from evorobotpy.salimans import Adam, Salimans, centered_ranks
 
 
@@ -57,13 +58,12 @@ def expected_generation(policy, theta, seed, t, pairs, sigma, stepsize, wdecay):
 def test_one_generation_matches_the_equations(tmp_path, wdecay):
     policy = QuadraticPolicy(6, ntrials=2, nttrials=3)
     policy.set_params(np.linspace(-1, 1, 6))
-    algo = Salimans(policy, make_config(wdecay=wdecay), seed=7, outdir=str(tmp_path))
-    algo.start()
-    theta0 = algo.theta.copy()
+    algo = Runner(Salimans, policy, make_config(wdecay=wdecay), seed=7, outdir=str(tmp_path))
+    theta0 = algo.optimizer.theta.copy()
     algo.generation_count = 0
     row, line = algo.run_one_generation()
     expected, fitness = expected_generation(policy, theta0, 7, 1, 3, 0.02, 0.01, wdecay)
-    assert algo.theta == pytest.approx(expected, rel=1e-12, abs=1e-15)
+    assert algo.optimizer.theta == pytest.approx(expected, rel=1e-12, abs=1e-15)
     centroid = policy.fitness(theta0)
     # 6 samples x 2 episodes + centroid 2 episodes + post-evaluation 3 episodes, 10 steps each
     assert algo.steps == (6 * 2 + 2 + 3) * 10
@@ -75,8 +75,7 @@ def test_one_generation_matches_the_equations(tmp_path, wdecay):
 
 def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
     policy = QuadraticPolicy(4)
-    algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
-    algo.start()
+    algo = Runner(Salimans, policy, make_config(), seed=7, outdir=str(tmp_path))
     algo.generation_count = 0
     algo.run_one_generation()
     seeds = [s for _, _, s in policy.seeds]
@@ -87,8 +86,7 @@ def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
 
 def test_sameenvcond_gives_every_candidate_the_generation_seed(tmp_path):
     policy = QuadraticPolicy(4)
-    algo = Salimans(policy, make_config(sameenvcond=1), seed=7, outdir=str(tmp_path))
-    algo.start()
+    algo = Runner(Salimans, policy, make_config(sameenvcond=1), seed=7, outdir=str(tmp_path))
     algo.generation_count = 4
     algo.run_one_generation()
     assert [s for _, _, s in policy.seeds[:-1]] == [7 + 5] * 7
@@ -97,8 +95,7 @@ def test_sameenvcond_gives_every_candidate_the_generation_seed(tmp_path):
 def test_posteval_picks_centroid_only_when_strictly_better(tmp_path):
     policy = QuadraticPolicy(4)
     policy.set_params(policy.target)            # the centroid is the optimum
-    algo = Salimans(policy, make_config(), seed=7, outdir=str(tmp_path))
-    algo.start()
+    algo = Runner(Salimans, policy, make_config(), seed=7, outdir=str(tmp_path))
     algo.generation_count = 0
     algo.run_one_generation()
     assert np.array_equal(policy.seeds[-1][0], policy.target)
@@ -106,21 +103,20 @@ def test_posteval_picks_centroid_only_when_strictly_better(tmp_path):
 
 def test_evalcenter_zero_skips_the_centroid(tmp_path):
     policy = QuadraticPolicy(4)
-    algo = Salimans(policy, make_config(evalcenter=0), seed=7, outdir=str(tmp_path))
-    algo.start()
+    algo = Runner(Salimans, policy, make_config(evalcenter=0), seed=7, outdir=str(tmp_path))
     algo.generation_count = 0
     row, _ = algo.run_one_generation()
     assert len(policy.seeds) == 6 + 1 and math.isnan(row[4])
 
 
 def test_sample_size_zero_uses_the_default_rule(tmp_path):
-    algo = Salimans(QuadraticPolicy(1000), make_config(samplesize=0), seed=1, outdir=str(tmp_path))
-    assert algo.pairs == 4 + int(3 * math.log(1000))
+    algo = Runner(Salimans, QuadraticPolicy(1000), make_config(samplesize=0), seed=1, outdir=str(tmp_path))
+    assert algo.optimizer.pairs == 4 + int(3 * math.log(1000))
 
 
 def test_fractional_budget_is_respected(tmp_path):
     policy = QuadraticPolicy(4, steps_per_episode=100)
-    algo = Salimans(policy, make_config(maxmsteps=0.005), seed=2, outdir=str(tmp_path))
+    algo = Runner(Salimans, policy, make_config(maxmsteps=0.005), seed=2, outdir=str(tmp_path))
     algo.run()
     # each generation: 6 samples + centroid (1 episode) + post-evaluation (2): 900 steps
     assert algo.budget == 5000 and algo.generation_count == 6 and algo.steps == 5400
@@ -131,15 +127,14 @@ def test_fractional_budget_is_respected(tmp_path):
 def test_overlapped_post_evaluation_reports_what_an_immediate_one_would(tmp_path):
     """run() post-evaluates generation t with generation t+1's jobs; its rows must equal
     those of generations whose post-evaluation runs at once (run_one_generation)."""
-    overlapped = Salimans(QuadraticPolicy(5), make_config(maxmsteps=0.001), seed=3,
+    overlapped = Runner(Salimans, QuadraticPolicy(5), make_config(maxmsteps=0.001), seed=3,
                           outdir=str(tmp_path))
     overlapped.run()
-    immediate = Salimans(QuadraticPolicy(5), make_config(), seed=3, outdir=str(tmp_path))
-    immediate.start()
+    immediate = Runner(Salimans, QuadraticPolicy(5), make_config(), seed=3, outdir=str(tmp_path))
     rows = [immediate.run_one_generation()[0] for _ in range(overlapped.generation_count)]
     assert overlapped.generation_count >= 3
     assert np.array_equal(np.array(overlapped.stats), np.array(rows))
-    assert np.array_equal(overlapped.theta, immediate.theta)
+    assert np.array_equal(overlapped.optimizer.theta, immediate.optimizer.theta)
     # the post-evaluation of generation t ran first among generation t+1's evaluations
     seeds = [seed for _, _, seed in overlapped.policy.seeds]
     assert seeds[7] == 3 + 100000 and seeds[8] != 3 + 100000

@@ -31,8 +31,8 @@ CARTPOLE_BUDGET = "0.02"    # million steps: a few generations
 
 
 def run(command, cwd, timeout=900):
-    """Run `command` with no PYTHONPATH, so nothing of the checkout can leak in."""
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    """Run `command` without the PYTHON* variables, so nothing of the checkout leaks in."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
     result = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
                             timeout=timeout)
     assert result.returncode == 0, f"{command}\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"

@@ -7,7 +7,11 @@ The modules, each with one job:
     policy       the policies of Gymnasium, PyBullet and Er problems
     evaluation   jobs, results and the serial / process evaluators
     evaluators   make_evaluator: serial, processes or Ray
-    salimans, sss, cmaes, coevo2   the algorithms; evoalgo the loop they share
+    optimizer    the ask/tell interface of the optimizers; runner the loop around them
+    salimans, sss, cmaes           the optimizers; openai_es the OpenAI-ES update
+    coevo2       co-evolution of predators and prey, with its own loop
+    algorithms   algorithm name (or module:Class) -> the run es.py starts
+    runs         what both loops share: checkpoint reading, progress lines
     replay, coevo2_replay          test mode (es.py -t)
     seeding, files, errors         random streams, atomic files, one-line user errors
     renderworld, display, plotting drawing the robot worlds, plots

@@ -22,16 +22,6 @@ import os
 from evorobotpy import config as configuration
 from evorobotpy.errors import UsageError, run_script
 
-ALGORITHMS = {           # name -> (module, class) in this package
-    "Salimans": ("salimans", "Salimans"),
-    "SSS": ("sss", "SSS"),
-    "ssshc": ("sss", "HillClimber"),
-    "CMAES": ("cmaes", "CMAES"),
-    "coevo2": ("coevo2", "Coevo2"),
-}
-# algorithms whose -t/-T commands are not replay.run's: name -> module with a run(config, args)
-TEST_MODES = {"coevo2": "coevo2_replay"}
-
 VALUE_FLAGS = {"-f": "inifile", "-s": "seed", "-n": "replications", "-a": "algo", "-d": "outdir",
                "-o": "video", "-w": "workers"}
 TEST_FLAGS = {"-t": 1, "-T": 2}
@@ -84,30 +74,23 @@ def parse_arguments(argv):
     return args
 
 
-def algorithm_class(name):
-    if name not in ALGORITHMS:
-        raise UsageError(f"unknown algorithm {name!r}; choose one of {', '.join(ALGORITHMS)}")
-    module, cls = ALGORITHMS[name]
-    return getattr(importlib.import_module(f"evorobotpy.{module}"), cls)
-
-
 def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0
     args = parse_arguments(argv)
     config = configuration.load(args.inifile)
+    # imported here, not above: numpy comes with it, after run() has limited BLAS threads
+    from evorobotpy import algorithms, evaluators, problems
     algo_name = args.algo or config.adapt.algo
-    algo = algorithm_class(algo_name)
+    algo = algorithms.resolve(algo_name, "-a" if args.algo else "[ADAPT] algo", args.inifile)
     if not os.path.isdir(args.outdir):
         raise UsageError(f"the output folder {args.outdir} does not exist")
     print(f"Environment {config.adapt.environment} nreplications {args.replications} "
           f"maxmsteps {config.adapt.maxmsteps:g}m")
     if args.test:
-        tester = importlib.import_module(f"evorobotpy.{TEST_MODES.get(algo_name, 'replay')}")
-        tester.run(config, args)
+        importlib.import_module(algorithms.test_mode(algo_name)).run(config, args)
         return 0
-    from evorobotpy import evaluators, problems
     policy = problems.make_policy(config)
     print(policy.describe())
     workers = config.adapt.workers if args.workers is None else args.workers
@@ -116,7 +99,7 @@ def main(argv):
         for replication in range(args.replications):
             seed = args.seed + replication
             policy.reset(seed)
-            algo(policy, config, seed, args.outdir, evaluator).run()
+            algorithms.make_run(algo_name, algo, policy, config, seed, args.outdir, evaluator).run()
     finally:
         evaluator.close()
     return 0

@@ -12,7 +12,7 @@ import pickle
 import numpy as np
 
 from evorobotpy import seeding
-from evorobotpy.evoalgo import EvoAlgo
+from evorobotpy.optimizer import Ask, Optimizer
 
 FULL_COVARIANCE_LIMIT = 1000
 
@@ -27,58 +27,39 @@ class SeededNormal:
         return self.rng.standard_normal(shape)
 
 
-class CMAES(EvoAlgo):
+class CMAES(Optimizer):
     name = "CMAES"
+    summary = "centroid {centroid:.2f} bestsam {bestsam:.2f} avg {avg:.2f} sigma {sigma:.4f}"
 
-    def start(self):
+    def __init__(self, center: np.ndarray, config, seed: int) -> None:
         import cma
-        size = self.config.adapt.samplesize
-        options = {"seed": np.nan, "randn": SeededNormal(self.seed), "verbose": -9,
-                   "verb_disp": 0, "verb_log": 0, "CMA_diagonal": self.policy.nparams > FULL_COVARIANCE_LIMIT}
+        super().__init__(center, config, seed)
+        size = config.adapt.samplesize
+        options = {"seed": np.nan, "randn": SeededNormal(seed), "verbose": -9, "verb_disp": 0,
+                   "verb_log": 0, "CMA_diagonal": len(center) > FULL_COVARIANCE_LIMIT}
         if size > 0:
             options["popsize"] = 2 * size
-        self.es = cma.CMAEvolutionStrategy(self.policy.params.copy(), self.config.adapt.noisestddev, options)
+        self.es = cma.CMAEvolutionStrategy(np.array(center), config.adapt.noisestddev, options)
+        self.candidates = None
 
-    def header(self):
+    def header(self) -> str:
         return (f"CMAES: seed {self.seed} maxmsteps {self.config.adapt.maxmsteps:g} popsize "
-                f"{self.es.popsize} sigma0 {self.config.adapt.noisestddev:g} nparams {self.policy.nparams}")
+                f"{self.es.popsize} sigma0 {self.config.adapt.noisestddev:g} nparams {len(self.es.mean)}")
 
-    def generation(self):
-        t = self.generation_count
-        self.begin_generation()
-        candidates = np.array(self.es.ask())
-        fitness = self.evaluate_population(candidates, t)
-        best = int(np.argmax(fitness))
-        mean = np.array(self.es.mean)
-        centroidfit = float("nan")
-        if self.config.adapt.evalcenter:
-            centroidfit = self.evaluate(mean, self.policy.ntrials, self.episode_seed(t, len(candidates)))
-            self.consider_best(centroidfit, mean)
-        self.post_evaluate(mean if centroidfit > fitness[best] else candidates[best])
-        self.es.tell(list(candidates), list(-fitness))   # cma minimises
-        self.policy.set_params(self.es.mean)
-        return dict(centroid=centroidfit, bestsam=float(fitness[best]), avg=float(fitness.mean()),
-                    sigma=float(self.es.sigma))
+    def ask(self, generation: int) -> Ask:
+        self.candidates = np.array(self.es.ask())
+        return Ask(rows=self.candidates, center=np.array(self.es.mean))
 
-    def report(self, t, figures, gfit):
-        row = [self.steps, self.bestfit, self.bestgfit, figures["avg"], figures["centroid"],
-               figures["bestsam"]]
-        return row, f"{self.progress(t)} {self.summary(figures)}"
+    def tell(self, fitness: np.ndarray) -> dict:
+        self.es.tell(list(self.candidates), list(-fitness))   # cma minimises
+        return {"sigma": float(self.es.sigma)}
 
-    def summary(self, s):
-        return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} centroid {s['centroid']:.2f} "
-                f"bestsam {s['bestsam']:.2f} avg {s['avg']:.2f} sigma {s['sigma']:.4f}")
+    @property
+    def center(self) -> np.ndarray:
+        return self.es.mean
 
-    def fit_line(self):
-        return (f"Seed {self.seed} gen {self.reported} eval {self.steps} {self.summary(self.last)} "
-                f"runtime {self.runtime():.2f}")
-
-    def extra_files(self):
-        self.policy.set_params(self.es.mean)
-        return {"centroidS{s}.npy": self.policy.genotype()}
-
-    def state(self):
+    def state(self) -> dict:
         return {"cma_state": np.frombuffer(pickle.dumps(self.es), dtype=np.uint8)}
 
-    def set_state(self, ckpt):
-        self.es = pickle.loads(ckpt["cma_state"].tobytes())
+    def set_state(self, state) -> None:
+        self.es = pickle.loads(state["cma_state"].tobytes())

@@ -21,18 +21,17 @@ All random numbers come from the run seed and a key (seeding.py), so a seed give
 run, whatever the number of workers or where the run was resumed. Every match is played
 with the same episode seed, so F is a function of the two networks.
 """
+import json
 import math
 import os
 import sys
+import time
 
 import numpy as np
 
-from evorobotpy import files
-from evorobotpy import seeding
+from evorobotpy import files, openai_es, runs, seeding
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Job
-from evorobotpy.evoalgo import EvoAlgo
-from evorobotpy.salimans import WEIGHT_DECAY, Adam, centered_ranks
+from evorobotpy.evaluation import Context, Job, SerialEvaluator
 
 PREDATORS, PREY = 0, 1
 SIDE_NAMES = ("predators", "prey")
@@ -75,19 +74,25 @@ def select_competitors(profiles, count, first):
     return chosen
 
 
-class Coevo2(EvoAlgo):
+class Coevo2:
+    """The coevo2 run: its own generation loop, console lines, files and checkpoints."""
     name = "coevo2"
 
-    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
+    def __init__(self, policy, config, seed: int, outdir: str = ".", evaluator=None) -> None:
         check_config(config)
         a = config.adapt
+        self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
+        self.evaluator = evaluator or SerialEvaluator(policy)
+        self.budget = int(round(a.maxmsteps * 1e6))
         self.popsize, self.selsize = a.popsize, a.selsize
         self.iterations, self.generations = a.esiterations, a.generations
         self.n = policy.nparams // 2
         self.pairs = a.samplesize if a.samplesize > 0 else 4 + int(math.floor(3 * math.log(self.n)))
         self.sigma = a.noisestddev
         self.match_seed = match_seed(seed)
-        super().__init__(policy, config, seed, outdir, evaluator)
+        self.generation_count, self.steps, self.stats = 0, 0, []
+        self.elapsed_before = 0.0   # run time spent before the last resume
+        self.last, self.reported = {}, 0   # figures and number of the last reported generation
 
     # --- state -----------------------------------------------------------------------
     def start(self):
@@ -107,6 +112,20 @@ class Coevo2(EvoAlgo):
         self.begin_generation()
         self.F[:P, :P] = self.play(PREDATORS, self.population(PREDATORS), self.population(PREY))
         self.save_snapshot(0)
+
+    def begin_generation(self):
+        """Normalisation from all statistics so far (none: coevo2 refuses normalize = 1)."""
+        self.policy.update_normalization()
+        self.evaluator.set_context(Context(self.seed))
+
+    def evaluate_jobs(self, jobs):
+        """Fitness of each job, in order; counts the steps."""
+        fitness = np.empty(len(jobs))
+        for i, result in enumerate(self.evaluator.run(jobs)):
+            self.steps += result.steps
+            self.policy.absorb_stats(result.norm_stats)
+            fitness[i] = result.fitness
+        return fitness
 
     def state(self):
         return {"genomes": self.genomes, "adam_m": self.m, "adam_v": self.v,
@@ -172,10 +191,11 @@ class Coevo2(EvoAlgo):
         return dict(side=side, popfit=popfit, local=local, accepted=accepted, gain=gain,
                     weights=weights)
 
-    def report(self, t, figures, gfit):
+    def report(self, t, figures):
+        """(stat row, console line) of generation t."""
         s = figures
         row = [self.steps, s["side"], s["popfit"], s["local"], s["accepted"], s["gain"], s["weights"]]
-        return row, f"{self.progress(t)} {self.summary(s)}"
+        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(s)}"
 
     def select_competitors(self, side, rng):
         """Diverse opponents: each opponent's profile is its results against the residents."""
@@ -190,7 +210,7 @@ class Coevo2(EvoAlgo):
         opponents = self.population(1 - side)[competitors]
         r = self.row(side, learner)
         theta = self.genomes[r].copy()
-        adam = Adam(self.n, self.config.adapt.stepsize)
+        adam = openai_es.Adam(self.n, self.config.adapt.stepsize)
         adam.m, adam.v, adam.t = self.m[r].copy(), self.v[r].copy(), int(self.adam_t[r])
         before = self.play(side, [theta], opponents)[0]
         stored = self.scores(side)[learner, competitors]
@@ -205,12 +225,7 @@ class Coevo2(EvoAlgo):
             np.multiply(noise, -sigma, out=candidates[1::2])
             candidates += theta
             fitness = self.play(side, candidates, opponents).mean(axis=1)
-            utilities = centered_ranks(fitness)
-            gradient = (utilities[0::2] - utilities[1::2]) @ noise / (2 * B * sigma)
-            direction = -gradient
-            if self.config.adapt.wdecay == 1:
-                direction += WEIGHT_DECAY * theta
-            theta += adam.step(direction)
+            openai_es.update(theta, adam, noise, fitness, sigma, self.config.adapt.wdecay == 1)
         after = self.play(side, [theta], opponents)[0]
         return (theta, adam.m, adam.v, adam.t), float(before.mean()), float(after.mean())
 
@@ -260,17 +275,67 @@ class Coevo2(EvoAlgo):
     def finished(self):
         return self.steps >= self.budget or self.generation_count >= self.generations
 
+    def path(self, name):
+        return os.path.join(self.outdir, name.format(s=self.seed))
+
+    def run(self):
+        if not self.resume():
+            self.start()
+        print(self.header())
+        self.started = time.time()
+        last_save = time.time()
+        while not self.finished():
+            self.generation_count += 1
+            figures = self.generation()
+            row, line = self.report(self.generation_count, figures)
+            self.last, self.reported = figures, self.generation_count
+            self.stats.append(row)
+            print(line, flush=True)
+            self.save_checkpoint()
+            if time.time() - last_save > self.config.adapt.saveeach * 60:
+                self.save()
+                last_save = time.time()
+        self.save_checkpoint()
+        self.save()
+        minutes, seconds = divmod(int(self.runtime()), 60)
+        print(f"Simulation time: {minutes}m{seconds}s")
+
+    def runtime(self):
+        return self.elapsed_before + time.time() - self.started
+
+    # --- checkpoints -------------------------------------------------------------------
+    def checkpoint_path(self):
+        return self.path("checkpointS{s}.npz")
+
+    def save_checkpoint(self):
+        files.save_npz(
+            self.checkpoint_path(), algorithm=np.array(self.name),
+            nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
+            steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
+            stats=np.asarray(self.stats, dtype=np.float64), last=np.array(json.dumps(self.last)),
+            reported=np.int64(self.reported), **self.state())
+
     def resume(self):
-        """As EvoAlgo's, but a run that did all its generations is complete too."""
+        """Continue from this seed's checkpoint unless the run there is complete (it used
+        its steps or did all its generations)."""
         path = self.checkpoint_path()
-        if os.path.exists(path):
-            try:
-                with np.load(path, allow_pickle=False) as ckpt:
-                    if int(ckpt["generation"]) >= self.generations:
-                        return False
-            except (OSError, ValueError, KeyError):
-                pass   # EvoAlgo.resume explains what is wrong with the file
-        return super().resume()
+        ckpt = runs.read(path)
+        if ckpt is None:
+            return False
+        try:
+            if int(ckpt["steps"]) >= self.budget or int(ckpt["generation"]) >= self.generations:
+                return False
+            runs.check_origin(ckpt, path, self.name, self.policy.nparams)
+            self.generation_count = int(ckpt["generation"])
+            self.steps = int(ckpt["steps"])
+            self.elapsed_before = float(ckpt["runtime"])
+            self.stats = [row for row in ckpt["stats"]]
+            self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
+            self.set_state(ckpt)
+        except KeyError as err:
+            raise runs.missing_entry(path, err) from None
+        print(runs.resuming(self.seed, self.generation_count, path))
+        return True
 
     # --- files -------------------------------------------------------------------------
     def save(self):

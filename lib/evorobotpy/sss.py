@@ -10,66 +10,58 @@ import numpy as np
 
 from evorobotpy import seeding
 from evorobotpy.errors import UsageError
-from evorobotpy.evoalgo import EvoAlgo
+from evorobotpy.optimizer import Ask, Optimizer
 
 
-class SSS(EvoAlgo):
+class SSS(Optimizer):
     name = "SSS"
+    summary = "cbestfit {bestsam:.2f} cbestgfit {gfit:.2f} avgfit {avg:.2f} weightsize {weightsize:.2f}"
+    stat_columns = ("bestsam", "gfit", "avg")
+    fit_head = "progress"
 
-    def population_size(self):
+    def population_size(self) -> int:
         return self.config.adapt.samplesize
 
-    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
-        super().__init__(policy, config, seed, outdir, evaluator)
+    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+        super().__init__(center, config, seed)
         self.size = self.population_size()
         if self.size < 2 or self.size % 2:
             raise UsageError(f"{config.path}: SSS needs an even population of at least 2 "
                              f"([ADAPT] sampleSize = {self.size})")
         self.sigma = config.adapt.noisestddev
+        self.population = np.tile(center, (self.size, 1))
+        self.generation = 0
 
-    def start(self):
-        self.population = np.tile(self.policy.params, (self.size, 1))
-
-    def header(self):
+    def header(self) -> str:
         return (f"{self.name}: seed {self.seed} maxmsteps {self.config.adapt.maxmsteps:g} popSize "
-                f"{self.size} noiseStdDev {self.sigma:g} nparams {self.policy.nparams}")
+                f"{self.size} noiseStdDev {self.sigma:g} nparams {self.population.shape[1]}")
 
-    def generation(self):
-        t, half = self.generation_count, self.size // 2
-        self.begin_generation()
-        fitness = self.evaluate_population(self.population, t)
+    def ask(self, generation: int) -> Ask:
+        """Every individual anew (survivors too: fitness is noisy); no single centre."""
+        self.generation = generation
+        return Ask(rows=self.population)
+
+    def tell(self, fitness: np.ndarray) -> dict:
+        """The worse half becomes mutated copies of the better half, rank by rank."""
+        half = self.size // 2
         ranking = np.argsort(-fitness, kind="stable")        # best first, ties: lower index
-        best = ranking[0]
-        self.post_evaluate(self.population[best])
-        figures = dict(cbestfit=float(fitness[best]), avgfit=float(fitness.mean()),
-                       weightsize=float(np.mean(np.abs(self.population[best]))))
+        figures = {"weightsize": float(np.mean(np.abs(self.population[ranking[0]])))}
         for i in range(half):
-            mutation = seeding.generator(self.seed, seeding.MUTATION, t, i).standard_normal(self.policy.nparams)
+            mutation = seeding.generator(self.seed, seeding.MUTATION, self.generation, i).standard_normal(
+                self.population.shape[1])
             self.population[ranking[half + i]] = self.population[ranking[i]] + self.sigma * mutation
         return figures
 
-    def report(self, t, figures, gfit):
-        figures["cbestgfit"] = float(gfit)
-        row = [self.steps, self.bestfit, self.bestgfit, figures["cbestfit"], gfit, figures["avgfit"]]
-        return row, f"{self.progress(t)} {self.summary(figures)}"
-
-    def summary(self, s):
-        return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} cbestfit {s['cbestfit']:.2f} "
-                f"cbestgfit {s['cbestgfit']:.2f} avgfit {s['avgfit']:.2f} weightsize {s['weightsize']:.2f}")
-
-    def fit_line(self):
-        return f"{self.progress(self.reported)} {self.summary(self.last)} runtime {self.runtime():.2f}"
-
-    def state(self):
+    def state(self) -> dict:
         return {"population": self.population}
 
-    def set_state(self, ckpt):
-        self.population = np.array(ckpt["population"])
+    def set_state(self, state) -> None:
+        self.population = np.array(state["population"])
 
 
 class HillClimber(SSS):
     """SSS with a population of two: one parent, one mutated offspring."""
     name = "ssshc"
 
-    def population_size(self):
+    def population_size(self) -> int:
         return 2

@@ -17,6 +17,7 @@ import tempfile  # noqa: E402
 import time  # noqa: E402
 import types  # noqa: E402
 
+from evorobotpy.runner import Runner  # noqa: E402
 from evorobotpy.salimans import Salimans  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -29,8 +30,7 @@ def per_generation_ms(nparams, pairs=20, generations=10):
                                   wdecay=1, sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
     config = types.SimpleNamespace(adapt=adapt, path="bench")
     with tempfile.TemporaryDirectory() as folder:
-        algo = Salimans(QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
-        algo.start()
+        algo = Runner(Salimans, QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
         algo.started = time.time()
         best = float("inf")
         for _ in range(generations):

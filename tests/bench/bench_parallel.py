@@ -25,12 +25,13 @@ import time
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.join(HERE, "..", "..")
-
 from evorobotpy import config as configuration
 from evorobotpy import evaluators, problems
+from evorobotpy.runner import Runner
 from evorobotpy.salimans import Salimans
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
 
 SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini")]
 TRAINED = "centroidS1.npy"
@@ -64,8 +65,7 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
         return results
     evaluator.run = timed_run
     try:
-        algo = Salimans(policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
-        algo.start()
+        algo = Runner(Salimans, policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
         algo.started = time.time()
         with contextlib.redirect_stdout(io.StringIO()):
             algo.run_one_generation()              # warm-up (worker start, first episodes)

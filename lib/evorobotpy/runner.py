@@ -1,17 +1,16 @@
-"""What every evolutionary algorithm shares: evaluation bookkeeping, the generation loop,
-output files, checkpoints and resuming.
+"""The generation loop of es.py around an ask/tell optimizer (evorobotpy.optimizer):
+evaluation, post-evaluation, best/bestg bookkeeping, console lines, output files,
+checkpoints and resuming.
 
-An algorithm subclass implements `start()` (initial state), `generation()` (one
-generation; returns a dict of its figures), `report(t, figures, gfit)` (the stat row
-and console line of generation t, once its post-evaluated fitness gfit is known),
-`state()`/`set_state()` (what its checkpoint must hold) and may add files through
-`extra_files()`.
+A generation: ask the optimizer for its candidates, evaluate them (and the centre, with
+evalCenter = 1) each on its own episodes, keep the best, queue for post-evaluation the
+better of the centre and the best candidate, tell the optimizer the fitnesses.
 
-Post-evaluation is overlapped: the candidate that generation t queues with
-`post_evaluate` runs together with the jobs of generation t+1, so that its nttrials
-episodes do not keep one worker busy while the others wait. Generation t's report is
-made as soon as that result is in, before generation t+1's results are folded, so
-its row holds what it would hold had the post-evaluation run at once.
+Post-evaluation is overlapped: the candidate that generation t queues runs together
+with the jobs of generation t+1, so that its nttrials episodes do not keep one worker
+busy while the others wait. Generation t's report is made as soon as that result is in,
+before generation t+1's results are folded, so its row holds what it would hold had the
+post-evaluation run at once.
 """
 import json
 import os
@@ -19,25 +18,19 @@ import time
 
 import numpy as np
 
-from evorobotpy import files
-from evorobotpy import seeding
-from evorobotpy.errors import UsageError
+from evorobotpy import files, runs, seeding
 from evorobotpy.evaluation import Context, Job, SerialEvaluator
 
 NO_FITNESS = -999999999.0
 
 
-class EvoAlgo:
-    name = "evoalgo"
-
-    def __init__(self, policy, config, seed, outdir=".", evaluator=None):
+class Runner:
+    def __init__(self, optimizer_class, policy, config, seed: int, outdir: str = ".",
+                 evaluator=None) -> None:
         self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
         self.evaluator = evaluator or SerialEvaluator(policy)
         self.budget = int(round(config.adapt.maxmsteps * 1e6))
-        self.reset()
-
-    def reset(self):
-        """Bookkeeping for a new run (also between replications)."""
+        self.optimizer = optimizer_class(policy.params.copy(), config, seed)
         self.generation_count = 0
         self.steps = 0
         self.bestfit, self.bestsol = NO_FITNESS, None
@@ -50,13 +43,7 @@ class EvoAlgo:
         self.last_line = ""
 
     # --- evaluation --------------------------------------------------------------------
-    def begin_generation(self, centroid=None, sigma=0.0, noise=None, pairs=0):
-        """Normalisation from all statistics so far; tell the evaluator what jobs share."""
-        self.policy.update_normalization()
-        normvector = self.policy.normvector.copy() if self.policy.normalize else None
-        self.evaluator.set_context(Context(self.seed, centroid, sigma, normvector, pairs, noise))
-
-    def evaluate_jobs(self, jobs):
+    def evaluate_jobs(self, jobs: list) -> np.ndarray:
         """Fitness of each job, in order; counts steps and gathers normalisation statistics.
         A post-evaluation still pending runs first, with these jobs."""
         waiting = self.pending is not None and self.pending[1] is not None
@@ -72,40 +59,67 @@ class EvoAlgo:
             fitness[i] = self.fold(result)
         return fitness
 
-    def fold(self, result):
+    def fold(self, result) -> float:
         self.steps += result.steps
         self.policy.absorb_stats(result.norm_stats)
         return result.fitness
 
-    def evaluate(self, params, ntrials, episode_seed):
-        """Fitness of `params` over `ntrials` episodes."""
-        return self.evaluate_jobs([Job(ntrials, episode_seed, params=params)])[0]
-
-    def episode_seed(self, t, index):
+    def episode_seed(self, t: int, index: int) -> int:
         """Episodes of candidate (or antithetic pair) `index` in generation t."""
         if self.config.adapt.sameenvcond == 1:
             return self.seed + t
         return seeding.derive(self.seed, seeding.EPISODES, t, index)
 
-    def evaluate_population(self, population, t):
-        """Fitness of each row of `population`, each on its own episodes."""
-        fitness = self.evaluate_jobs([Job(self.policy.ntrials, self.episode_seed(t, i), params=params)
-                                      for i, params in enumerate(population)])
-        for i, params in enumerate(population):
-            self.consider_best(fitness[i], params)
-        return fitness
+    def jobs(self, ask, t: int) -> list:
+        """The jobs of the asked candidates, then of the centre if it is to be evaluated."""
+        ntrials = self.policy.ntrials
+        if ask.pairs:
+            jobs = [Job(ntrials, self.episode_seed(t, b), pair=(t, b, sign))
+                    for b in range(ask.pairs) for sign in (1.0, -1.0)]
+        else:
+            jobs = [Job(ntrials, self.episode_seed(t, i), params=row) for i, row in enumerate(ask.rows)]
+        if ask.center is not None and self.config.adapt.evalcenter:
+            jobs.append(Job(ntrials, self.episode_seed(t, ask.episodes(ask.size)), params=ask.center))
+        return jobs
+
+    def generation(self) -> dict:
+        """One generation: ask, evaluate, keep the best, queue the post-evaluation, tell."""
+        t = self.generation_count
+        ask = self.optimizer.ask(t)
+        self.policy.update_normalization()     # from all the statistics so far
+        normvector = self.policy.normvector.copy() if self.policy.normalize else None
+        self.evaluator.set_context(Context(self.seed, ask.center if ask.pairs else None, ask.sigma,
+                                           normvector, ask.pairs, ask.noise))
+        results = self.evaluate_jobs(self.jobs(ask, t))
+        fitness = results[:ask.size]
+        candidate = np.empty(self.policy.nparams) if ask.pairs else None
+        for i in range(ask.size):
+            if fitness[i] > self.bestfit:     # rebuild a candidate only when it is kept
+                self.consider_best(fitness[i], ask.candidate(i, out=candidate))
+        best = int(np.argmax(fitness))
+        centroid = float("nan")
+        if len(results) > ask.size:
+            centroid = results[ask.size]
+            self.consider_best(centroid, ask.center)
+        self.post_evaluate(ask.center if centroid > fitness[best] else ask.candidate(best, out=candidate))
+        figures = dict(centroid=centroid, bestsam=float(fitness[best]), avg=float(fitness.mean()))
+        figures.update(self.optimizer.tell(fitness))
+        if self.optimizer.center is not None:
+            self.policy.set_params(self.optimizer.center)
+        self.save_snapshot()
+        return figures
 
     # --- post-evaluation ---------------------------------------------------------------
-    def post_evaluate(self, params):
+    def post_evaluate(self, params) -> None:
         """Queue `params` for post-evaluation on nttrials fixed episodes (seed + 100000,
         the same every generation); it runs with the next generation's jobs."""
         if self.policy.nttrials > 0:
             self.queued = np.array(params, dtype=np.float64)
 
-    def post_evaluation_job(self, params):
+    def post_evaluation_job(self, params) -> Job:
         return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params)
 
-    def finish_pending(self, gfit=float("nan")):
+    def finish_pending(self, gfit: float = float("nan")) -> None:
         """The pending generation's report, now that its post-evaluated fitness is known."""
         t, params, figures = self.pending
         self.pending = None
@@ -116,7 +130,7 @@ class EvoAlgo:
         self.stats.append(row)
         print(line, flush=True)
 
-    def flush(self):
+    def flush(self) -> None:
         """Run a pending post-evaluation on its own (at the end of a run)."""
         if self.pending is not None and self.pending[1] is not None:
             result = self.evaluator.run([self.post_evaluation_job(self.pending[1])])[0]
@@ -124,23 +138,41 @@ class EvoAlgo:
         elif self.pending is not None:
             self.finish_pending()
 
-    def consider_best(self, fitness, params):
+    def consider_best(self, fitness: float, params) -> None:
         if fitness > self.bestfit:
             self.bestfit = fitness
             self.policy.set_params(params)
             self.bestsol = self.policy.genotype()
 
-    def consider_bestg(self, fitness, params):
+    def consider_bestg(self, fitness: float, params) -> None:
         if fitness > self.bestgfit:
             self.bestgfit = fitness
             self.policy.set_params(params)
             self.bestgsol = self.policy.genotype()
 
+    # --- console lines and rows ---------------------------------------------------------
+    def report(self, t: int, figures: dict, gfit: float):
+        """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
+        figures["gfit"] = float(gfit)
+        row = [self.steps, self.bestfit, self.bestgfit] + [figures[c] for c in self.optimizer.stat_columns]
+        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(figures)}"
+
+    def summary(self, figures: dict) -> str:
+        return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} "
+                + self.optimizer.summary.format(**figures))
+
+    def fit_line(self) -> str:
+        if self.optimizer.fit_head == "progress":
+            head = runs.progress(self.seed, self.steps, self.budget, self.reported)
+        else:
+            head = f"Seed {self.seed} gen {self.reported} eval {self.steps}"
+        return f"{head} {self.summary(self.last)} runtime {self.runtime():.2f}"
+
     # --- the run ---------------------------------------------------------------------
-    def path(self, name):
+    def path(self, name: str) -> str:
         return os.path.join(self.outdir, name.format(s=self.seed))
 
-    def advance(self):
+    def advance(self) -> None:
         """One generation; its report waits for its post-evaluation, if it queued one."""
         self.generation_count += 1
         self.queued = None
@@ -156,13 +188,12 @@ class EvoAlgo:
         self.flush()
         return self.stats[-1], self.last_line
 
-    def finished(self):
+    def finished(self) -> bool:
         return self.steps >= self.budget
 
-    def run(self):
-        if not self.resume():
-            self.start()
-        print(self.header())
+    def run(self) -> None:
+        self.resume()
+        print(self.optimizer.header())
         self.started = time.time()
         last_save = time.time()
         while not self.finished():
@@ -177,39 +208,47 @@ class EvoAlgo:
         minutes, seconds = divmod(int(self.runtime()), 60)
         print(f"Simulation time: {minutes}m{seconds}s")
 
-    def runtime(self):
+    def runtime(self) -> float:
         return self.elapsed_before + time.time() - self.started
 
-    def progress(self, t):
-        return f"Seed {self.seed} ({100.0 * self.steps / self.budget:.1f}%) gen {t} " \
-               f"msteps {self.steps // 1000000}"
-
     # --- files -------------------------------------------------------------------------
-    def save(self):
+    def save(self) -> None:
         """The output files of the original toolkit, each written atomically."""
         if self.bestsol is not None:
             files.save_npy(self.path("bestS{s}.npy"), self.bestsol)
         if self.bestgsol is not None:
             files.save_npy(self.path("bestgS{s}.npy"), self.bestgsol)
         files.save_npy(self.path("statS{s}.npy"), np.asarray(self.stats, dtype=np.float64).ravel())
-        for name, array in self.extra_files().items():
-            files.save_npy(self.path(name), array)
+        if self.optimizer.center is not None:
+            self.policy.set_params(self.optimizer.center)
+            files.save_npy(self.path("centroidS{s}.npy"), self.policy.genotype())
         if self.reported:
             files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
         print("save data", flush=True)
 
-    def extra_files(self):
-        return {}
+    def save_snapshot(self) -> None:
+        """Every saveeachg generations, the optimizer's snapshot arrays (if it has any:
+        OpenAI-ES saves its centre and Adam moments) and the normalisation vector."""
+        snapshot = getattr(self.optimizer, "snapshot", None)
+        if snapshot is None:
+            return
+        g, every = self.generation_count, self.config.adapt.saveeachg
+        if every <= 0 or g % every:
+            return
+        for suffix, array in snapshot().items():
+            files.save_npy(self.path(f"S{{s}}G{g}{suffix}.npy"), array)
+        if self.policy.normalize:
+            files.save_npy(self.path(f"S{{s}}G{g}n.npy"), self.policy.normvector)
 
     # --- checkpoints -------------------------------------------------------------------
-    def checkpoint_path(self):
+    def checkpoint_path(self) -> str:
         return self.path("checkpointS{s}.npz")
 
-    def save_checkpoint(self):
+    def save_checkpoint(self) -> None:
         empty = np.zeros(0)
         t, params, figures = self.pending or (0, None, {})
         files.save_npz(
-            self.checkpoint_path(), algorithm=np.array(self.name),
+            self.checkpoint_path(), algorithm=np.array(self.optimizer.name),
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
             steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
             bestfit=np.float64(self.bestfit), bestgfit=np.float64(self.bestgfit),
@@ -219,24 +258,18 @@ class EvoAlgo:
             last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
             pending_generation=np.int64(t), pending_figures=np.array(json.dumps(figures)),
             pending_params=empty if params is None else params,
-            **self.policy.normalization_state(), **self.state())
+            **self.policy.normalization_state(), **self.optimizer.state())
 
-    def resume(self):
+    def resume(self) -> bool:
         """Continue from this seed's checkpoint if it holds an unfinished run."""
         path = self.checkpoint_path()
-        if not os.path.exists(path):
+        ckpt = runs.read(path)
+        if ckpt is None:
             return False
-        try:
-            ckpt = dict(np.load(path, allow_pickle=False))
-        except (OSError, ValueError) as err:
-            raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
         if int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0:
             return False   # that run is complete: start a new one
         try:
-            if str(ckpt["algorithm"]) != self.name or int(ckpt["nparams"]) != self.policy.nparams:
-                raise UsageError(f"the checkpoint {path} is from another algorithm or network "
-                                 f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); "
-                                 f"delete it to start afresh")
+            runs.check_origin(ckpt, path, self.optimizer.name, self.policy.nparams)
             self.generation_count = int(ckpt["generation"])
             self.steps = int(ckpt["steps"])
             self.elapsed_before = float(ckpt["runtime"])
@@ -250,32 +283,10 @@ class EvoAlgo:
                 self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
                                 json.loads(str(ckpt["pending_figures"])))
             self.policy.set_normalization_state(ckpt)
-            self.set_state(ckpt)
+            self.optimizer.set_state(ckpt)
         except KeyError as err:   # e.g. written by an older version of es.py
-            raise UsageError(f"the checkpoint {path} lacks {err}; delete it to start afresh") from None
-        print(f"Resuming seed {self.seed} after generation {self.generation_count} from {path} "
-              f"(delete it to start afresh)")
+            raise runs.missing_entry(path, err) from None
+        if self.optimizer.center is not None:
+            self.policy.set_params(self.optimizer.center)
+        print(runs.resuming(self.seed, self.generation_count, path))
         return True
-
-    # --- to be provided by each algorithm ---------------------------------------------
-    def start(self):
-        raise NotImplementedError
-
-    def generation(self):
-        raise NotImplementedError
-
-    def state(self):
-        return {}
-
-    def set_state(self, ckpt):
-        pass
-
-    def report(self, t, figures, gfit):
-        """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
-        raise NotImplementedError
-
-    def header(self):
-        return ""
-
-    def fit_line(self):
-        raise NotImplementedError

@@ -1,0 +1,196 @@
+"""Plug-in optimizers: `algo = module:Class` runs a user's ask/tell optimizer, written in
+a file outside the toolkit, with es.py's bookkeeping, files, workers and exact resume;
+a name that does not resolve, or a class that is not an optimizer, is one line, exit 2."""
+import os
+import textwrap
+import types
+
+import numpy as np
+import pytest
+
+from conftest import run_es, write_ini
+from evorobotpy.algorithms import resolve
+from evorobotpy.errors import UsageError
+from evorobotpy.optimizer import Ask, Optimizer
+from evorobotpy.runner import Runner
+from fake_policy import QuadraticPolicy
+
+# a (1+1)-ES with the 1/5th success rule, as a user would write it in their own file
+PLUGIN = textwrap.dedent('''
+    import numpy as np
+    from evorobotpy.optimizer import Ask, Optimizer
+
+    class OnePlusOne(Optimizer):
+        name = "oneplusone"
+        summary = "parent {parent:.2f} sigma {sigma:.4f}"
+
+        def __init__(self, center, config, seed):
+            super().__init__(center, config, seed)
+            self.parent = np.array(center, dtype=float)
+            self.parent_fitness = -np.inf
+            self.sigma = config.adapt.noisestddev
+            self.rng = np.random.default_rng(seed)
+
+        def ask(self, generation):
+            self.child = self.parent + self.sigma * self.rng.standard_normal(len(self.parent))
+            return Ask(rows=self.child[None, :])
+
+        def tell(self, fitness):
+            if fitness[0] >= self.parent_fitness:
+                self.parent, self.parent_fitness = self.child, float(fitness[0])
+                self.sigma *= 1.5
+            else:
+                self.sigma *= 1.5 ** -0.25
+            return {"parent": self.parent_fitness, "sigma": self.sigma}
+
+        @property
+        def center(self):
+            return self.parent
+
+        def state(self):
+            return {"parent": self.parent, "parent_fitness": np.float64(self.parent_fitness),
+                    "sigma": np.float64(self.sigma), "rng": np.array(str(self.rng.bit_generator.state))}
+
+        def set_state(self, state):
+            import ast
+            self.parent = np.array(state["parent"])
+            self.parent_fitness, self.sigma = float(state["parent_fitness"]), float(state["sigma"])
+            self.rng.bit_generator.state = ast.literal_eval(str(state["rng"]))
+
+    class NoTell:
+        name = "notell"
+        def ask(self, generation):
+            return None
+
+    raise_at_import = False
+''')
+
+INI = """[ADAPT]
+environment = CartPole-v1
+algo = myoptimizers:OnePlusOne
+maxmsteps = 0.004
+noiseStdDev = 0.1
+[POLICY]
+ntrials = 2
+nttrials = 3
+maxsteps = 200
+nhiddens = 4
+"""
+
+
+def make_folder(folder):
+    with open(os.path.join(folder, "myoptimizers.py"), "w") as f:
+        f.write(PLUGIN)
+    with open(os.path.join(folder, "broken.py"), "w") as f:
+        f.write("raise RuntimeError('no such luck')\n")
+    write_ini(folder, INI)
+
+
+def test_a_plugin_from_the_ini_runs_with_every_file_and_the_same_numbers_on_2_workers(tmp_path):
+    outputs = {}
+    for workers in (1, 2):
+        folder = tmp_path / f"w{workers}"
+        folder.mkdir()
+        make_folder(str(folder))
+        result = run_es(["-f", "test.ini", "-s", "4", "-w", workers], str(folder))
+        assert result.returncode == 0, result.stderr
+        assert "oneplusone: seed 4" in result.stdout
+        assert "bestfit" in result.stdout and " parent " in result.stdout and "save data" in result.stdout
+        outputs[workers] = {name: (folder / name).read_bytes()
+                            for name in ("statS4.npy", "bestgS4.npy", "bestS4.npy", "centroidS4.npy")}
+        assert "parent" in (folder / "S4.fit").read_text()
+    assert outputs[1] == outputs[2]
+    stats = np.load(tmp_path / "w1" / "statS4.npy").reshape(-1, 6)
+    assert stats[-1, 0] >= 4000 and np.all(np.diff(stats[:, 1]) >= 0)   # bestfit never drops
+
+
+def test_a_plugin_after_dash_a_overrides_the_ini(tmp_path):
+    make_folder(str(tmp_path))
+    write_ini(str(tmp_path), INI.replace("algo = myoptimizers:OnePlusOne", "algo = SSS"))
+    result = run_es(["-f", "test.ini", "-s", "1", "-w", "1", "-a", "myoptimizers:OnePlusOne"], str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert "oneplusone: seed 1" in result.stdout
+
+
+@pytest.mark.parametrize("name, words", [
+    ("nosuchmodule:Opt", ["-a = nosuchmodule:Opt", "cannot import nosuchmodule"]),
+    ("myoptimizers:Missing", ["myoptimizers has no Missing"]),
+    ("myoptimizers:NoTell", ["not an optimizer", "tell", "state"]),
+    ("myoptimizers:np", ["not an optimizer"]),
+    ("myoptimizers:", ["expected module:Class"]),
+    ("broken:Opt", ["importing", "RuntimeError: no such luck"]),
+])
+def test_names_that_do_not_resolve_are_one_line_and_exit_2(tmp_path, name, words):
+    make_folder(str(tmp_path))
+    result = run_es(["-f", "test.ini", "-s", "1", "-a", name], str(tmp_path))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("es.py: error: "), result.stderr
+    for word in words:
+        assert word in lines[0]
+
+
+def test_the_ini_is_named_when_its_algo_does_not_resolve(tmp_path):
+    make_folder(str(tmp_path))
+    write_ini(str(tmp_path), INI.replace("myoptimizers:OnePlusOne", "myoptimizers:Nope"))
+    result = run_es(["-f", "test.ini", "-s", "1"], str(tmp_path))
+    assert result.returncode == 2 and "[ADAPT] algo = myoptimizers:Nope" in result.stderr
+
+
+class Walk(Optimizer):
+    """A minimal optimizer for the resume test: a random walk of its centre."""
+    name = "walk"
+
+    def __init__(self, center, config, seed):
+        super().__init__(center, config, seed)
+        self.x, self.rng = np.array(center, dtype=float), np.random.default_rng(seed)
+
+    def ask(self, generation):
+        self.rows = self.x + self.rng.standard_normal((4, len(self.x)))
+        return Ask(rows=self.rows, center=self.x)
+
+    def tell(self, fitness):
+        self.x = self.rows[int(np.argmax(fitness))].copy()
+        return {}
+
+    @property
+    def center(self):
+        return self.x
+
+    def state(self):
+        return {"x": self.x, "draws": np.frombuffer(str(self.rng.bit_generator.state).encode(), np.uint8)}
+
+    def set_state(self, state):
+        import ast
+        self.x = np.array(state["x"])
+        self.rng.bit_generator.state = ast.literal_eval(state["draws"].tobytes().decode())
+
+
+def config():
+    adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=4, noisestddev=0.1, sameenvcond=0,
+                                  evalcenter=1, saveeach=60.0, saveeachg=0)
+    return types.SimpleNamespace(adapt=adapt, path="t.ini")
+
+
+def test_a_plugin_resumes_exactly_from_its_checkpoint(tmp_path):
+    whole = Runner(Walk, QuadraticPolicy(5), config(), seed=3, outdir=str(tmp_path / "a"))
+    rows = [whole.run_one_generation()[0] for _ in range(6)]
+    os.makedirs(tmp_path / "b")
+    first = Runner(Walk, QuadraticPolicy(5), config(), seed=3, outdir=str(tmp_path / "b"))
+    for _ in range(3):
+        first.run_one_generation()
+    first.started = 0.0
+    first.save_checkpoint()
+    second = Runner(Walk, QuadraticPolicy(5), config(), seed=3, outdir=str(tmp_path / "b"))
+    assert second.resume()
+    for _ in range(3):
+        second.run_one_generation()
+    assert np.array_equal(np.array(second.stats), np.array(rows))
+    assert np.array_equal(second.optimizer.x, whole.optimizer.x)
+
+
+def test_resolve_gives_the_built_in_classes_by_name():
+    from evorobotpy.salimans import Salimans
+    assert resolve("Salimans", "-a", "t.ini") is Salimans
+    with pytest.raises(UsageError, match="unknown algorithm 'Foo'"):
+        resolve("Foo", "-a", "t.ini")
