@@ -19,6 +19,7 @@ import sys
 
 import pytest
 
+from conftest import run_es
 from evorobotpy import config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -254,3 +255,73 @@ def test_block_parser():
     assert [(lang, norun) for lang, _, norun, _ in blocks] == [("sh", True), ("console", False)]
     assert block_commands("sh", blocks[0][1]) == [[["cd", "x"], ["python3", "a.py"]]]
     assert block_commands("console", blocks[1][1]) == [[["ls"]]]
+
+
+# --- (d) doc/api.md: every example runs ---------------------------------------------------
+
+API_DOC = os.path.join(DOC, "api.md")
+
+
+def api_examples():
+    """{example name: [(file name or None, code)]} of the blocks marked <!-- example NAME [FILE] -->."""
+    examples, lines = {}, open(API_DOC).read().splitlines()
+    for i, line in enumerate(lines):
+        marker = re.match(r"<!-- example (\w+)(?: (\S+))? -->", line.strip())
+        if marker:
+            end = lines.index("```", i + 2)
+            examples.setdefault(marker.group(1), []).append((marker.group(2), "\n".join(lines[i + 2:end]) + "\n"))
+    return examples
+
+
+def run_python(code, cwd, timeout=600):
+    result = subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True,
+                            timeout=timeout)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    return result.stdout
+
+
+def test_api_doc_has_the_four_examples():
+    assert set(api_examples()) == {"evolve", "plugin", "ppo", "mujoco"}
+
+
+def test_api_example_evolve_writes_what_es_py_writes(tmp_path):
+    (code,) = [c for _, c in api_examples()["evolve"]]
+    out = run_python(code, str(tmp_path))
+    assert re.search(r"\d+ generations, post-evaluated fitness \d", out), out
+    # the same options in an .ini, run by es.py: the same statS bytes
+    options = dict(re.findall(r"(\w+)=([\w.]+)", code.split("outdir=\".\",")[1]))
+    ini = "[ADAPT]\nenvironment = CartPole-v1\n" + "".join(
+        f"{k} = {v}\n" for k, v in options.items() if k in ("maxmsteps", "sampleSize")) + "[POLICY]\n" + "".join(
+        f"{k} = {v}\n" for k, v in options.items() if k not in ("maxmsteps", "sampleSize"))
+    folder = tmp_path / "es"
+    folder.mkdir()
+    (folder / "run.ini").write_text(ini)
+    result = run_es(["-f", "run.ini", "-s", "1", "-w", "1"], str(folder))
+    assert result.returncode == 0, result.stderr
+    assert (folder / "statS1.npy").read_bytes() == (tmp_path / "statS1.npy").read_bytes()
+
+
+def test_api_example_plugin_runs_under_es_py(tmp_path):
+    for name, code in api_examples()["plugin"]:
+        (tmp_path / name).write_text(code)
+    result = run_es(["-f", "oneplusone.ini", "-s", "1"], str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert "oneplusone: seed 1" in result.stdout and " sigma " in result.stdout
+    assert (tmp_path / "bestgS1.npy").exists() and (tmp_path / "centroidS1.npy").exists()
+
+
+def test_api_example_ppo_runs_outside_the_checkout(tmp_path):
+    pytest.importorskip("stable_baselines3", reason="the rl extra is not installed")
+    (code,) = [c for _, c in api_examples()["ppo"]]
+    out = run_python(code, str(tmp_path))
+    assert "PPO trained for 512 steps" in out
+
+
+def test_api_example_mujoco_evolves_hopper(tmp_path):
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed (pip install '.[mujoco]')")
+    (name, ini), = api_examples()["mujoco"]
+    tiny = re.sub(r"maxmsteps = \S+", "maxmsteps = 0.003", ini).replace("nttrials = 5", "nttrials = 1")
+    (tmp_path / name).write_text(tiny.replace("maxsteps = 1000", "maxsteps = 100"))
+    result = run_es(["-f", name, "-s", "1"], str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert "Environment Hopper-v5" in result.stdout and (tmp_path / "statS1.npy").exists()

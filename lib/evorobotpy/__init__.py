@@ -15,6 +15,7 @@ The modules, each with one job:
     replay, coevo2_replay          test mode (es.py -t)
     seeding, files, errors         random streams, atomic files, one-line user errors
     renderworld, display, plotting drawing the robot worlds, plots
+    api          evolve(): a whole run from Python, without an .ini file (doc/api.md)
     cli, rl, plotstat, plotave, plotrl   the command lines of bin/
 
 The compiled modules keep their own top-level names: net, ErDpole, ErDiscrim, ErPredprey.

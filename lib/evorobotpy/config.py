@@ -57,7 +57,8 @@ POLICY_OPTIONS = [
     Option("out_type", int, 2, "output activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("afunction", int, 2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("architecture", int, 0, "0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM"),
-    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 unit-norm incoming weights per unit, 2 uniform in [-wrange, wrange]"),
+    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 unit-norm incoming weights per unit, "
+                            "2 uniform in [-wrange, wrange]"),
     Option("action_noise", int, 0, "0 none, 1 Gaussian of std action_noise_range, 2 evolvable std"),
     Option("action_noise_range", float, 0.01, "standard deviation of the action noise (action_noise = 1)"),
     Option("normalize", int, 0, "1: normalise observations with running mean and std"),
@@ -121,7 +122,7 @@ def _read_section(parser, section, options, path):
     return values
 
 
-def load(path):
+def load(path: str) -> Config:
     """Parse and validate `path`; raise UsageError with a one-line reason on bad input."""
     if not os.path.isfile(path):
         raise UsageError(f"the .ini file {path} does not exist")
@@ -135,6 +136,28 @@ def load(path):
             close = difflib.get_close_matches(section, list(SECTIONS) + ["TASK"], n=1)
             hint = f"; did you mean [{close[0]}]?" if close else ""
             raise UsageError(f"{path}: unknown section [{section}]{hint}")
+    return _from_parser(parser, path)
+
+
+def from_options(label: str = "options", **options) -> Config:
+    """A Config from keyword options, as if they were written in an .ini file: names of
+    [ADAPT] and [POLICY] options, in any case (`environment="CartPole-v1"`,
+    `maxmsteps=0.05`, `nhiddens=10`). Validated as .ini files are; `label` stands for
+    the file's name in the error messages."""
+    sections = {name: {} for name in SECTIONS}
+    known = {o.name.lower(): section for section, opts in SECTIONS.items() for o in opts}
+    for key, value in options.items():
+        if key.lower() not in known:
+            close = difflib.get_close_matches(key.lower(), known, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]}?" if close else ""
+            raise UsageError(f"{label}: unknown option {key}{hint}")
+        sections[known[key.lower()]][key] = str(value)
+    parser = configparser.ConfigParser(interpolation=None)
+    parser.read_dict(sections)
+    return _from_parser(parser, label)
+
+
+def _from_parser(parser, path):
     adapt = _read_section(parser, "ADAPT", ADAPT_OPTIONS, path)
     policy = _read_section(parser, "POLICY", POLICY_OPTIONS, path)
     if not adapt["environment"]:
