@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Train PPO (Stable-Baselines3) on a problem es.py knows, for comparison; -h lists the options (the code: evorobotpy.rl)."""
+"""Train PPO (Stable-Baselines3) on a problem es.py knows, for comparison; -h lists the options
+(the code: evorobotpy.rl)."""
 from evorobotpy.rl import run
 
 if __name__ == "__main__":

@@ -6,10 +6,11 @@ them up. It earns 1 for every step within 100 mm of the cylinder (centre to cent
 so a good robot must tell the cylinder from the walls, go there and stay.
 
 The script writes an experiment file (xdiscrim/ErDiscrim.ini with the budget and network
-given here, and a step size and perturbation of 0.05 for a short run) into --outdir, runs bin/es.py on it, and replays the best post-evaluated
-robot (bestgS<seed>.npy) on the test episodes, printing where each one ends: the
-distance from the robot to the cylinder at the last step, and whether the robot is
-near it (< 100 mm, i.e. rewarded at the last step).
+given here, and a step size and perturbation of 0.05 for a short run) into --outdir,
+runs bin/es.py on it, and replays the best post-evaluated robot (bestgS<seed>.npy) on
+the test episodes, printing where each one ends: the distance from the robot to the
+cylinder at the last step, and whether the robot is near it (< 100 mm, i.e. rewarded at
+the last step).
 
     python3 exercises/ex6_discrim.py                          evolve 10 million steps, seed 1
     python3 exercises/ex6_discrim.py --hiddens 3              a smaller network

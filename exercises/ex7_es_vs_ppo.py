@@ -23,12 +23,12 @@ import shlex
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(ROOT, "bin")
-
 from evorobotpy import config as configuration, plotrl, plotstat
 from evorobotpy.errors import run_script
 from evorobotpy.plotting import pyplot, show_or_save
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "bin")
 
 TINY_MSTEPS = 0.004
 # tiny runs: a smaller ES population and shorter PPO rollouts, so both log several points
