@@ -37,7 +37,6 @@ ROBOT_ENV = ["lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.
 
 EXTENSIONS = [
     cpp_module("net", "lib/evonet/net.pyx", EVONET),
-    # extensions: the Er task modules are added below this line
     cpp_module("ErDpole", "lib/erdpole/ErDpole.pyx", EVONET + ["lib/erdpole/dpole.cpp"]),
     cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erdiscrim.cpp"]),
     cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erpredprey.cpp"]),

@@ -18,17 +18,8 @@ ROOT = os.path.dirname(DOC_DIR)
 ES_DOC = os.path.join(DOC_DIR, "es.md")
 BEGIN, END = "<!-- options:begin -->", "<!-- options:end -->"
 
-TYPE_NAMES = {int: "integer", float: "number", str: "text"}
-
-
 def format_default(option):
-    if option.default is None:
-        return "required"
-    if option.default == "":
-        return "(empty)"
-    if option.type is float:
-        return f"{option.default:g}"
-    return str(option.default)
+    return option.default_text
 
 
 def section_table(section, options):
@@ -36,7 +27,7 @@ def section_table(section, options):
              "|--------|------|---------|---------|"]
     for o in options:
         meaning = o.help.replace("|", "\\|")
-        lines.append(f"| `{o.name}` | {TYPE_NAMES[o.type]} | {format_default(o)} | {meaning} |")
+        lines.append(f"| `{o.name}` | {o.type_name} | {o.default_text} | {meaning} |")
     return lines
 
 

@@ -1,5 +1,6 @@
-"""An independent pure-Python model of the double-pole cart (environments.md §4), used by
-the tests to check the C++ task: same equations, written from the spec, no shared code."""
+"""An independent pure-Python model of the double-pole cart (doc/environments.md, ErDpole),
+used by the tests to check the C++ task: the same equations, written from that description,
+no shared code."""
 import math
 
 GRAVITY = -9.8

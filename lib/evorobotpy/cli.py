@@ -8,7 +8,8 @@ Flags:
   -f FILE    the experiment's .ini file (required)
   -s SEED    random seed, default 1 (evolution needs a seed > 0)
   -n N       replications: seeds SEED, SEED+1, ..., SEED+N-1
-  -a ALGO    algorithm, overrides [ADAPT] algo (Salimans, SSS, ssshc, CMAES, coevo2)
+  -a ALGO    algorithm, overrides [ADAPT] algo (Salimans, SSS, ssshc, CMAES, coevo2,
+             or module:Class for an optimizer of your own, doc/api.md)
   -t [FILE]  test: replay FILE (a bestgS/bestS/centroidS .npy), or a random policy;
              coevo2: -t P-<g>-<k>, p-<g>-<k>, m-<g>-<step> or c-<file>-<file> (doc/algorithms.md)
   -T [FILE]  as -t, showing the network's activations instead of the world
@@ -77,6 +78,7 @@ def parse_arguments(argv):
 def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
+        print(configuration.describe_options())   # as the original, every .ini option
         return 0
     args = parse_arguments(argv)
     config = configuration.load(args.inifile)

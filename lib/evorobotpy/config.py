@@ -8,9 +8,13 @@ the closest valid one.
 import configparser
 import dataclasses
 import difflib
+import math
 import os
 
 from evorobotpy.errors import UsageError
+
+
+TYPE_NAMES = {int: "integer", float: "number", str: "text"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -19,6 +23,21 @@ class Option:
     type: type
     default: object
     help: str
+
+    @property
+    def type_name(self) -> str:
+        return TYPE_NAMES[self.type]
+
+    @property
+    def default_text(self) -> str:
+        """The default as the guide and es.py's help write it."""
+        if self.default is None:
+            return "required"
+        if self.default == "":
+            return "(empty)"
+        if self.type is float:
+            return f"{self.default:g}"
+        return str(self.default)
 
 
 ADAPT_OPTIONS = [
@@ -70,6 +89,16 @@ POLICY_OPTIONS = [
 SECTIONS = {"ADAPT": ADAPT_OPTIONS, "POLICY": POLICY_OPTIONS}
 
 
+def describe_options() -> str:
+    """Every option of the .ini file with its type, default and meaning (es.py's help)."""
+    lines = [".ini options (name, type, default: meaning); doc/es.md says more:"]
+    for section, options in SECTIONS.items():
+        lines.append(f"[{section}]")
+        lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
+    lines.append("[TASK]  options of the Er tasks, passed to them as written")
+    return "\n".join(lines)
+
+
 def _attr(name):
     return name.lower()
 
@@ -102,11 +131,15 @@ def _convert(option, raw, path, section):
         if option.type is int:
             return int(text)
         if option.type is float:
-            return float(text)
-        return text
+            value = float(text)
+        else:
+            return text
     except ValueError:
         raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected "
                          f"{'an integer' if option.type is int else 'a number'}") from None
+    if not math.isfinite(value):    # nan or inf: no budget, step size or noise means that
+        raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected a finite number")
+    return value
 
 
 def _read_section(parser, section, options, path):
@@ -186,6 +219,11 @@ def _validate(config):
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),
         (p.nhiddens >= 0, "[POLICY] nhiddens must be >= 0"),
+        # a recurrent or LSTM layer of no units is no network (0 hidden units is a
+        # perceptron for feed-forward networks, and outputs recurrent on themselves for
+        # fully recurrent ones)
+        (p.nhiddens >= 1 or p.architecture in (0, 2),
+         f"[POLICY] nhiddens must be >= 1 with architecture = {p.architecture}"),
         (p.nlayers >= 1, "[POLICY] nlayers must be >= 1"),
         (p.architecture in (0, 1, 2, 3), "[POLICY] architecture must be 0, 1, 2 or 3"),
         (p.afunction in (1, 2, 3, 4), "[POLICY] afunction must be 1, 2, 3 or 4"),

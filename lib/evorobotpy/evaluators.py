@@ -5,12 +5,20 @@ from evorobotpy.evaluation import ProcessEvaluator, SerialEvaluator
 from evorobotpy.ray_evaluation import RayEvaluator
 
 
-def make_evaluator(config, policy, workers):
-    """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per core (processes backend)."""
+def usable_cores() -> int:
+    """The cores this process may run on: its CPU affinity (taskset, cgroups' cpusets),
+    not the machine's count, so `workers = 0` starts no more workers than cores."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0)) or 1
+    return os.cpu_count() or 1
+
+
+def make_evaluator(config, policy, workers: int):
+    """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per usable core."""
     if config.adapt.backend == "ray":
-        return RayEvaluator(config, workers or os.cpu_count() or 1, config.adapt.ray_address)
+        return RayEvaluator(config, workers or usable_cores(), config.adapt.ray_address)
     if workers == 0:
-        workers = os.cpu_count() or 1
+        workers = usable_cores()
     if workers == 1:
         return SerialEvaluator(policy)
     return ProcessEvaluator(config, workers)

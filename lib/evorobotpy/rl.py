@@ -15,6 +15,11 @@ the statistics are saved next to the model as <save_path>.vecnorm.pkl and read b
 --load_path keeps its network and PPO settings (the options below only shape new
 models) and goes on training for --num_timesteps steps (default 0: just load, to --play).
 
+The baselines' command lines work as written: --network=mlp (the only network here),
+OPENAI_LOGDIR names the log folder when --log_dir is not given, and OPENAI_LOG_FORMAT
+(default stdout,csv) chooses the logger's outputs among stdout, log, csv, json and
+tensorboard.
+
 The log folder (--log_dir) receives args.json (the options of the run), checkpoints/
 (with --save_interval) and progress.csv, one row per PPO update (a rollout of
 --n_steps * --num_env steps). Columns always present:
@@ -34,6 +39,7 @@ mode, printing one "Trial k Fit f Steps t" line each; a window shows the robot w
 display exists.
 """
 import argparse
+import importlib.util
 import json
 import os
 
@@ -47,6 +53,9 @@ PPO_NAMES = ("ppo2", "ppo")
 OTHER_BASELINES = ("a2c", "acer", "acktr", "ddpg", "deepq", "gail", "her", "ppo1", "trpo_mpi")
 
 VECNORM_SUFFIX = ".vecnorm.pkl"
+# logger outputs of the baselines' OPENAI_LOG_FORMAT that Stable-Baselines3 writes too
+LOG_FORMATS = ("stdout", "log", "csv", "json", "tensorboard")
+DEFAULT_LOG_FORMAT = "stdout,csv"
 
 
 class Parser(argparse.ArgumentParser):
@@ -70,6 +79,8 @@ def number(text):
 def parse_arguments(argv):
     p = Parser(prog="rl.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--alg", default="ppo2", help="algorithm: ppo2 (or ppo), Stable-Baselines3's PPO")
+    p.add_argument("--network", default="mlp",
+                   help="policy network: mlp (the baselines' default; its shape: --num_layers, --num_hidden)")
     p.add_argument("--env", required=True, help="Gymnasium id, evorobotpy/... id, Er task or balance-bot id")
     p.add_argument("--import", dest="imports", action="append", default=[], metavar="MODULE",
                    help="import MODULE first, to register more Gymnasium ids (repeatable)")
@@ -85,7 +96,7 @@ def parse_arguments(argv):
                    help="also save a checkpoint every N updates in LOG_DIR/checkpoints (0: off)")
     p.add_argument("--play", action="store_true", help="run deterministic test episodes at the end")
     p.add_argument("--n_eval_episodes", type=int, default=10, help="episodes shown by --play (default 10)")
-    p.add_argument("--log_dir", help="folder for progress.csv (default ppo_<env>_s<seed>)")
+    p.add_argument("--log_dir", help="folder for progress.csv (default $OPENAI_LOGDIR, else ppo_<env>_s<seed>)")
     h = p.add_argument_group("PPO hyperparameters (Stable-Baselines3 defaults)")
     h.add_argument("--n_steps", type=int, default=2048, help="steps per environment per update")
     h.add_argument("--batch_size", type=int, default=64, help="minibatch size")
@@ -102,8 +113,10 @@ def parse_arguments(argv):
     return args
 
 
-def check_arguments(args):
+def check_arguments(args, environ=os.environ):
     args.alg = args.alg.lower()
+    if args.network != "mlp":
+        raise UsageError(f"--network {args.network}: only mlp (a multi-layer perceptron) is provided here")
     if args.alg not in PPO_NAMES:
         known = " (a baselines algorithm not provided here)" if args.alg in OTHER_BASELINES else ""
         raise UsageError(f"--alg {args.alg}{known}: only ppo2 (alias ppo) is supported")
@@ -124,8 +137,15 @@ def check_arguments(args):
         args.save_path = model_base(args.save_path)
     if args.num_timesteps == 0 and not args.load_path:
         raise UsageError("--num_timesteps 0 trains nothing: give a budget, or --load_path to play a model")
-    if args.log_dir is None:
-        args.log_dir = f"ppo_{args.env.replace('/', '_')}_s{args.seed}"
+    if args.log_dir is None:     # as the baselines: OPENAI_LOGDIR names the log folder
+        args.log_dir = environ.get("OPENAI_LOGDIR") or f"ppo_{args.env.replace('/', '_')}_s{args.seed}"
+    args.log_format = [f for f in environ.get("OPENAI_LOG_FORMAT", DEFAULT_LOG_FORMAT).split(",") if f]
+    unknown = [f for f in args.log_format if f not in LOG_FORMATS]
+    if unknown or not args.log_format:
+        raise UsageError(f"OPENAI_LOG_FORMAT={environ.get('OPENAI_LOG_FORMAT')}: expected formats among "
+                         f"{', '.join(LOG_FORMATS)}, separated by commas")
+    if "tensorboard" in args.log_format and importlib.util.find_spec("tensorboard") is None:
+        raise UsageError("OPENAI_LOG_FORMAT asks for tensorboard output: pip install tensorboard")
 
 
 def model_base(path):
@@ -233,13 +253,14 @@ def train(model, venv, args):
     os.makedirs(args.log_dir, exist_ok=True)
     with open(os.path.join(args.log_dir, "args.json"), "w") as f:
         json.dump(vars(args), f, indent=1)
-    model.set_logger(configure(args.log_dir, ["stdout", "csv"]))
+    model.set_logger(configure(args.log_dir, args.log_format))
     callback = None
     if args.save_interval:
         callback = checkpoint_callback(args.save_interval, venv, os.path.join(args.log_dir, "checkpoints"))
     model.learn(total_timesteps=args.num_timesteps, callback=callback,
                 reset_num_timesteps=not args.load_path)
-    print(f"progress written to {os.path.join(args.log_dir, 'progress.csv')}")
+    if "csv" in args.log_format:
+        print(f"progress written to {os.path.join(args.log_dir, 'progress.csv')}")
 
 
 def play(model, statistics, env_id, args):

@@ -1,0 +1,1 @@
+setupevonet.py
