@@ -36,6 +36,8 @@ from evorobotpy.evaluation import Context, Job, SerialEvaluator
 PREDATORS, PREY = 0, 1
 SIDE_NAMES = ("predators", "prey")
 MOMENTS_EVERY = 10     # Adam moments are saved with every tenth snapshot (and the last)
+# statS<s>.csv: the generation, then its row (side 0: predators evolved, 1: prey)
+CSV_COLUMNS = ["generation", "steps", "side", "popfit", "local", "accepted", "gain", "weights"]
 
 
 def check_config(config):
@@ -339,8 +341,10 @@ class Coevo2:
 
     # --- files -------------------------------------------------------------------------
     def save(self):
-        """At the end: the last generation's snapshot, with its Adam moments."""
+        """The last generation's snapshot, with its Adam moments, and the console lines'
+        figures as a table (statS<s>.csv)."""
         self.save_snapshot(self.generation_count, moments=True)
+        files.save_csv(self.path("statS{s}.csv"), CSV_COLUMNS, [[g + 1, *row] for g, row in enumerate(self.stats)])
         print("save data", flush=True)
 
     def save_snapshot(self, g, moments=None):

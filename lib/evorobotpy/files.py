@@ -4,6 +4,7 @@ The data go to a temporary file in the same folder, which then replaces the targ
 one rename. (No fsync: a killed process loses nothing the kernel already holds.)
 """
 import io
+import math
 import os
 import tempfile
 
@@ -39,6 +40,21 @@ def save_npz(path, **arrays):
 
 def save_text(path, text):
     _atomic_write_bytes(path, text.encode())
+
+
+def csv_number(x) -> str:
+    """A number as CSV readers take it: whole numbers without a point, others exactly
+    (the shortest text that reads back to the same float), nan/inf as numpy writes them."""
+    x = float(x)
+    if math.isfinite(x) and x == int(x) and abs(x) < 2 ** 53:
+        return str(int(x))
+    return repr(x)
+
+
+def save_csv(path, header, rows):
+    """A CSV table: the header line, then one line per row of numbers."""
+    lines = [",".join(header)] + [",".join(csv_number(x) for x in row) for row in rows]
+    save_text(path, "\n".join(lines) + "\n")
 
 
 def load_floats(path, what):

@@ -219,12 +219,18 @@ class Runner:
         if self.bestgsol is not None:
             files.save_npy(self.path("bestgS{s}.npy"), self.bestgsol)
         files.save_npy(self.path("statS{s}.npy"), np.asarray(self.stats, dtype=np.float64).ravel())
+        files.save_csv(self.path("statS{s}.csv"), self.csv_columns(),
+                       [[g + 1, *row] for g, row in enumerate(self.stats)])
         if self.optimizer.center is not None:
             self.policy.set_params(self.optimizer.center)
             files.save_npy(self.path("centroidS{s}.npy"), self.policy.genotype())
         if self.reported:
             files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
         print("save data", flush=True)
+
+    def csv_columns(self) -> list:
+        """The columns of statS<s>.csv: the generation, then those of statS<s>.npy."""
+        return ["generation", "steps", "bestfit", "bestgfit", *self.optimizer.stat_columns]
 
     def save_snapshot(self) -> None:
         """Every saveeachg generations, the optimizer's snapshot arrays (if it has any:
