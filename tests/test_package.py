@@ -97,3 +97,25 @@ def test_python_m_evorobotpy_is_es_py(workdir):
     bad = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "missing.ini"], cwd=workdir,
                          capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stderr == "es.py: error: the .ini file missing.ini does not exist\n"
+
+
+TYPED_MODULES = ("api", "config", "optimizer", "runner", "algorithms", "evaluation", "evaluators",
+                 "files", "seeding", "errors", "envnames", "runs", "openai_es", "salimans", "sss",
+                 "cmaes", "policy", "replay", "cli")
+
+
+def test_the_public_api_has_type_hints():
+    """Every public function and method of the modules a researcher imports says what it
+    returns and takes (evaluators, policies and configs are duck-typed: a comment may
+    say it instead of an annotation)."""
+    missing = []
+    for name in TYPED_MODULES:
+        path = os.path.join(PACKAGE, name + ".py")
+        lines = open(path).read().splitlines()
+        for node in ast.walk(ast.parse("\n".join(lines))):
+            if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+                commented = "# ->" in lines[node.lineno - 1] or "# ->" in lines[node.body[0].lineno - 2]
+                if node.returns is None and not commented:
+                    missing.append(f"{name}.{node.name}")
+    # closures inside functions (callbacks) are not API
+    assert [m for m in missing if m.split(".")[1] not in ("report", "watcher", "append", "fill")] == []

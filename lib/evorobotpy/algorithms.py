@@ -27,7 +27,7 @@ RUNNERS = {"coevo2"}   # algorithms that are their own runner, not an ask/tell o
 TEST_MODES = {"coevo2": "coevo2_replay"}
 
 
-def resolve(name: str, label: str, ini_path: str):
+def resolve(name: str, label: str, ini_path: str) -> type:
     """The class named `name`; UsageError with one line if it cannot be had. `label` says
     where the name was given (-a or [ADAPT] algo)."""
     if ":" not in name:
@@ -76,7 +76,7 @@ def test_mode(name: str) -> str:
     return f"evorobotpy.{TEST_MODES.get(name, 'replay')}"
 
 
-def make_run(name: str, cls, policy, config, seed: int, outdir: str, evaluator):
+def make_run(name: str, cls: type, policy, config, seed: int, outdir: str, evaluator):  # -> Runner or Coevo2
     """The object whose run() evolves one replication."""
     if name in RUNNERS:
         return cls(policy, config, seed, outdir, evaluator)

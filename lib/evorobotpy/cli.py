@@ -40,7 +40,7 @@ class Arguments:
     testfile = None
 
 
-def parse_arguments(argv):
+def parse_arguments(argv: list) -> "Arguments":
     args = Arguments()
     i = 0
     while i < len(argv):
@@ -75,7 +75,7 @@ def parse_arguments(argv):
     return args
 
 
-def main(argv):
+def main(argv: list) -> int:
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         print(configuration.describe_options())   # as the original, every .ini option
@@ -107,7 +107,7 @@ def main(argv):
     return 0
 
 
-def limit_blas_threads():
+def limit_blas_threads() -> None:
     """One BLAS thread per process, unless the user set a number: the worker processes
     are the parallelism, and BLAS thread pools in them (and in the master, for the ES
     step's small matrix products) would only compete for the cores and spin between
@@ -116,7 +116,7 @@ def limit_blas_threads():
         os.environ.setdefault(var, "1")
 
 
-def run():
+def run() -> None:
     """The command line (bin/es.py, python -m evorobotpy): exits with main's status."""
     limit_blas_threads()
     run_script(main, "es.py", on_interrupt="interrupted (the last checkpoint is kept; run again to resume)")

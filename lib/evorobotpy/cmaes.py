@@ -8,6 +8,7 @@ parameters the covariance is kept diagonal (sep-CMA-ES): a full one would cost O
 memory and O(N^3) time per update.
 """
 import pickle
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -61,5 +62,5 @@ class CMAES(Optimizer):
     def state(self) -> dict:
         return {"cma_state": np.frombuffer(pickle.dumps(self.es), dtype=np.uint8)}
 
-    def set_state(self, state) -> None:
+    def set_state(self, state: Mapping) -> None:
         self.es = pickle.loads(state["cma_state"].tobytes())

@@ -281,26 +281,20 @@ class Coevo2:
         return os.path.join(self.outdir, name.format(s=self.seed))
 
     def run(self):
+        """The whole run (resumed from its checkpoint if there is one)."""
         if not self.resume():
             self.start()
         print(self.header())
-        self.started = time.time()
-        last_save = time.time()
-        while not self.finished():
-            self.generation_count += 1
-            figures = self.generation()
-            row, line = self.report(self.generation_count, figures)
-            self.last, self.reported = figures, self.generation_count
-            self.stats.append(row)
-            print(line, flush=True)
-            self.save_checkpoint()
-            if time.time() - last_save > self.config.adapt.saveeach * 60:
-                self.save()
-                last_save = time.time()
-        self.save_checkpoint()
-        self.save()
-        minutes, seconds = divmod(int(self.runtime()), 60)
-        print(f"Simulation time: {minutes}m{seconds}s")
+        runs.generations(self, self.advance)
+
+    def advance(self):
+        """One generation, its console line and its row."""
+        self.generation_count += 1
+        figures = self.generation()
+        row, line = self.report(self.generation_count, figures)
+        self.last, self.reported = figures, self.generation_count
+        self.stats.append(row)
+        print(line, flush=True)
 
     def runtime(self):
         return self.elapsed_before + time.time() - self.started

@@ -3,7 +3,7 @@ import os
 import sys
 
 
-def available():
+def available() -> bool:
     if sys.platform in ("darwin", "win32"):
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))

@@ -16,14 +16,14 @@ RENAMED_IDS = {"CartPole-v0": "CartPole-v1", "Acrobot-v0": "Acrobot-v1", "Pendul
 ID_PROVIDERS = ("evobullet", "pybullet_envs_gymnasium", "balance_bot", "ergym")
 
 
-def current_id(name):
+def current_id(name: str) -> str:
     if name in RENAMED_IDS:
         print(f"Notice: {name} is now {RENAMED_IDS[name]}; using {RENAMED_IDS[name]}", file=sys.stderr)
         return RENAMED_IDS[name]
     return name
 
 
-def resolve_gym_id(name, imports=(), import_label="import"):
+def resolve_gym_id(name: str, imports=(), import_label: str = "import") -> str:
     """The registered Gymnasium id for `name` (UsageError if none registers it)."""
     import gymnasium as gym
     name = current_id(name)

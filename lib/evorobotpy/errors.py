@@ -8,7 +8,7 @@ class UsageError(Exception):
     """A problem with the user's input, explained in one line."""
 
 
-def run_script(main, name, catch=(UsageError,), on_interrupt="interrupted"):
+def run_script(main, name: str, catch=(UsageError,), on_interrupt: str = "interrupted") -> None:
     """Run a command-line script's main(argv): its mistakes become one line on stderr
     and exit status 2, never a traceback; Ctrl-C exits with status 130."""
     import sys

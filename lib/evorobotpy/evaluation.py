@@ -47,7 +47,8 @@ class Result:
     seconds: float = 0.0           # wall time of the episodes (for benchmarks: what is not machinery)
 
 
-def perturbed(centroid, sigma, noise, sign, out=None):
+def perturbed(centroid: np.ndarray, sigma: float, noise: np.ndarray, sign: float,
+              out: np.ndarray = None) -> np.ndarray:
     """centroid + sign * sigma * noise, computed the same way in every process."""
     out = np.multiply(noise, sign * sigma, out=out)
     out += centroid
@@ -62,7 +63,7 @@ class Scratch:
         self.noise, self.noise_key = None, None
 
 
-def job_params(job, context, scratch):
+def job_params(job: Job, context: Context, scratch: Scratch) -> np.ndarray:
     if job.params is not None:
         return job.params
     t, index, sign = job.pair
@@ -76,7 +77,7 @@ def job_params(job, context, scratch):
     return perturbed(context.centroid, context.sigma, noise[index], sign, out=scratch.candidate)
 
 
-def run_job(policy, job, context, scratch):
+def run_job(policy, job: Job, context: Context, scratch: Scratch) -> Result:
     policy.set_params(job_params(job, context, scratch))
     start = time.perf_counter()
     fitness, steps = policy.rollout(job.ntrials, job.seed)
@@ -90,15 +91,15 @@ class SerialEvaluator:
         self.policy = policy
         self.context = None
 
-    def set_context(self, context):
+    def set_context(self, context: Context) -> None:
         self.context = context
         self.policy.set_normalization_vector(context.normvector)
 
-    def run(self, jobs):
+    def run(self, jobs: list) -> list:
         scratch = Scratch(self.policy.nparams)
         return [run_job(self.policy, job, self.context, scratch) for job in jobs]
 
-    def close(self):
+    def close(self) -> None:
         pass
 
 
@@ -148,7 +149,7 @@ class Batches:
     def __bool__(self):
         return bool(self.long) or self.start < len(self.rest)
 
-    def next(self):
+    def next(self) -> tuple:
         """(batch of (index, job), places it takes in a worker)."""
         if self.long:
             index = self.long.pop(0)
@@ -166,7 +167,7 @@ class Batches:
         return batch, 1
 
 
-def dispatch(jobs, workers, give, returned):
+def dispatch(jobs: list, workers: int, give, returned) -> list:
     """Run `jobs` on `workers` workers: give(worker, batch) hands a batch over and
     returned(busy workers) waits for one batch back. A worker holds up to two batches,
     so it never waits for the master between them; a long job's batch fills both of its
@@ -208,7 +209,7 @@ class ProcessEvaluator:
             self.connections.append(mine)
             self.processes.append(process)
 
-    def set_context(self, context):
+    def set_context(self, context: Context) -> None:
         context = dataclasses.replace(context, noise=None)   # workers redraw what they need
         for connection in self.connections:
             self._send(connection, ("context", context))
@@ -227,7 +228,7 @@ class ProcessEvaluator:
         raise WorkerError(f"worker {worker} died ({reason}); the run stopped, its last checkpoint "
                           f"is kept: run the same command to resume")
 
-    def run(self, jobs):
+    def run(self, jobs: list) -> list:
         return dispatch(jobs, len(self.connections), self._give, self._returned)
 
     def _give(self, worker, batch):
@@ -245,7 +246,7 @@ class ProcessEvaluator:
             self._failed(worker, message[1])
         return worker, message[1]
 
-    def close(self):
+    def close(self) -> None:
         for connection in self.connections:
             try:
                 connection.send(("stop",))

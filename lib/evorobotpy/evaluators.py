@@ -13,7 +13,7 @@ def usable_cores() -> int:
     return os.cpu_count() or 1
 
 
-def make_evaluator(config, policy, workers: int):
+def make_evaluator(config, policy, workers: int):  # -> an evaluator: set_context, run, close
     """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per usable core."""
     if config.adapt.backend == "ray":
         return RayEvaluator(config, workers or usable_cores(), config.adapt.ray_address)

@@ -26,23 +26,23 @@ def _atomic_write_bytes(path, data):
         raise
 
 
-def save_npy(path, array):
+def save_npy(path: str, array) -> None:
     buffer = io.BytesIO()
     np.save(buffer, np.asarray(array))
     _atomic_write_bytes(path, buffer.getvalue())
 
 
-def save_npz(path, **arrays):
+def save_npz(path: str, **arrays) -> None:
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
     _atomic_write_bytes(path, buffer.getvalue())
 
 
-def save_text(path, text):
+def save_text(path: str, text: str) -> None:
     _atomic_write_bytes(path, text.encode())
 
 
-def csv_number(x) -> str:
+def csv_number(x: float) -> str:
     """A number as CSV readers take it: whole numbers without a point, others exactly
     (the shortest text that reads back to the same float), nan/inf as numpy writes them."""
     x = float(x)
@@ -51,13 +51,13 @@ def csv_number(x) -> str:
     return repr(x)
 
 
-def save_csv(path, header, rows):
+def save_csv(path: str, header: list, rows: list) -> None:
     """A CSV table: the header line, then one line per row of numbers."""
     lines = [",".join(header)] + [",".join(csv_number(x) for x in row) for row in rows]
     save_text(path, "\n".join(lines) + "\n")
 
 
-def load_floats(path, what):
+def load_floats(path: str, what: str) -> np.ndarray:
     """A float array saved with numpy, or a one-line UsageError naming `what` was expected."""
     if not os.path.isfile(path):
         raise UsageError(f"the {what} {path} does not exist")

@@ -10,6 +10,7 @@ A user's optimizer lives in their own module and is named in the .ini as
 least provides everything that `missing_members` checks.
 """
 import dataclasses
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -89,7 +90,7 @@ class Optimizer:
         """Arrays from which set_state restores the optimizer exactly (for checkpoints)."""
         raise NotImplementedError
 
-    def set_state(self, state) -> None:
+    def set_state(self, state: Mapping) -> None:
         raise NotImplementedError
 
 

@@ -43,27 +43,27 @@ class Policy:
         self.collected_stats = None
         self.reset_normalization()
 
-    def describe(self):
+    def describe(self) -> str:
         return (f"{self.net.description()}\nEvaluation: Episodes {self.ntrials} "
                 f"Test Episodes {self.nttrials} MaxSteps {self.maxsteps}")
 
     # --- parameters ------------------------------------------------------------------
-    def reset(self, seed):
+    def reset(self, seed: int) -> None:
         """Fresh initial weights drawn with `seed`, normalisation statistics cleared."""
         self.net.seed(seed)
         self.net.initWeights()
         self.reset_normalization()
 
-    def set_params(self, x):
+    def set_params(self, x: np.ndarray) -> None:
         np.copyto(self.params, x)   # same buffer: the network keeps reading it
 
-    def genotype(self):
+    def genotype(self) -> np.ndarray:
         """What is saved: the parameters, then the normalisation means and stds if used."""
         if self.normalize:
             return np.concatenate([self.params, self.normvector])
         return self.params.copy()
 
-    def load_genotype(self, values, source="the policy file"):
+    def load_genotype(self, values: np.ndarray, source: str = "the policy file") -> None:
         values = np.asarray(values, dtype=np.float64).ravel()
         expected = self.nparams + (2 * self.ninputs if self.normalize else 0)
         if values.size != expected:
@@ -79,37 +79,37 @@ class Policy:
     # original's small priors). A rollout collects into the network's zeroed statistics and
     # leaves them in `collected_stats`; the algorithm folds them in with `absorb_stats` in
     # candidate order, so the totals do not depend on which process ran which episode.
-    def reset_normalization(self):
+    def reset_normalization(self) -> None:
         self.norm_sum = np.zeros(self.ninputs)
         self.norm_sumsq = np.full(self.ninputs, 0.01)
         self.norm_count = 0.01
         if self.normalize:
             self.net.resetNormalizationVectors()
 
-    def absorb_stats(self, stats):
+    def absorb_stats(self, stats) -> None:
         if stats is not None:
             self.norm_sum += stats[0]
             self.norm_sumsq += stats[1]
             self.norm_count += stats[2]
 
-    def update_normalization(self):
+    def update_normalization(self) -> None:
         """Means and stds from all statistics so far, into the network and the normvector."""
         if self.normalize:
             self.net.setNormalizationStats(self.norm_sum, self.norm_sumsq, self.norm_count)
             self.net.updateNormalizationVectors()
 
-    def set_normalization_vector(self, vector):
+    def set_normalization_vector(self, vector: np.ndarray) -> None:
         if self.normalize and vector is not None:
             self.normvector[:] = vector
             self.net.setNormalizationVectors()
 
-    def normalization_state(self):
+    def normalization_state(self) -> dict:
         if not self.normalize:
             return {}
         return {"norm_sum": self.norm_sum, "norm_sumsq": self.norm_sumsq,
                 "norm_count": np.float64(self.norm_count), "norm_vector": self.normvector.copy()}
 
-    def set_normalization_state(self, state):
+    def set_normalization_state(self, state) -> None:
         if self.normalize:
             self.norm_sum = np.array(state["norm_sum"])
             self.norm_sumsq = np.array(state["norm_sumsq"])
@@ -117,7 +117,7 @@ class Policy:
             self.set_normalization_vector(state["norm_vector"])
 
     # --- evaluation ----------------------------------------------------------------
-    def rollout(self, ntrials, seed, collect=True, watcher=None, report=None):
+    def rollout(self, ntrials: int, seed: int, collect: bool = True, watcher=None, report=None) -> tuple:
         """Mean return and total steps over `ntrials` episodes.
 
         `seed` seeds the environment, the network's noise and the choice of the episodes
@@ -147,10 +147,10 @@ class Policy:
                 report(trial, episode_return, steps)
         return total_return / ntrials, total_steps
 
-    def seed_episodes(self, seed):
+    def seed_episodes(self, seed: int) -> None:
         self.net.seed(seed)
 
-    def episode(self, trial, watcher):
+    def episode(self, trial: int, watcher) -> tuple:
         raise NotImplementedError
 
 
@@ -164,14 +164,14 @@ class GymPolicy(Policy):
                          float(np.ravel(space.low)[0]), float(np.ravel(space.high)[0]), **kwargs)
         self._next_seed = None
 
-    def seed_episodes(self, seed):
+    def seed_episodes(self, seed: int) -> None:
         super().seed_episodes(seed)
         self._next_seed = seed   # Gymnasium seeds the environment through its next reset
 
-    def action(self):
+    def action(self) -> np.ndarray:
         return self.ac
 
-    def episode(self, trial, watcher):
+    def episode(self, trial: int, watcher) -> tuple:
         obs, _ = self.env.reset(seed=self._next_seed)
         self._next_seed = None
         self.net.resetNet()
@@ -198,7 +198,7 @@ class GymPolicyDiscr(GymPolicy):
                         int(env.action_space.n), 0.0, 0.0, **kwargs)
         self._next_seed = None
 
-    def action(self):
+    def action(self) -> int:
         return int(np.argmax(self.ac))
 
 
@@ -220,11 +220,11 @@ class ErPolicy(Policy):
         env.copyDone(self.done)
         env.copyDobj(self.dobj)
 
-    def seed_episodes(self, seed):
+    def seed_episodes(self, seed: int) -> None:
         super().seed_episodes(seed)
         self.env.seed(seed)
 
-    def episode(self, trial, watcher):
+    def episode(self, trial: int, watcher) -> tuple:
         if watcher is None:   # nothing watches each step: the whole episode runs in C++
             total, steps = self.env.run_episode(self.net, self.maxsteps)
             return total, steps

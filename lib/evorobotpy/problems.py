@@ -14,7 +14,7 @@ ER_ROBOTS = {"ErDiscrim": 1, "ErDpole": 1, "ErPredprey": 2}
 BULLET_PROVIDERS = ("evobullet", "pybullet_envs_gymnasium", "balance_bot")   # PyBullet robots
 
 
-def make_policy(config, render_mode=None):
+def make_policy(config, render_mode: str = None):   # -> a policy of evorobotpy.policy
     """Build the environment named in `config` and the policy that runs it."""
     name = config.adapt.environment
     if name in ER_TASKS:

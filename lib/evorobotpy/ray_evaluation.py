@@ -46,7 +46,7 @@ class RayEvaluator:
 
         self.actors = [Worker.remote(config) for _ in range(workers)]
 
-    def set_context(self, context):
+    def set_context(self, context) -> None:
         context = dataclasses.replace(context, noise=None)   # actors redraw what they need
         self._get([actor.set_context.remote(context) for actor in self.actors])
 
@@ -58,7 +58,7 @@ class RayEvaluator:
             raise WorkerError(f"a Ray worker failed ({first}); the run stopped, its last checkpoint "
                               f"is kept: run the same command to resume") from None
 
-    def run(self, jobs):
+    def run(self, jobs: list) -> list:
         self.running = {}   # object ref -> actor index
         return dispatch(jobs, len(self.actors), self._give, self._returned)
 
@@ -70,7 +70,7 @@ class RayEvaluator:
         done, _ = self.ray.wait(list(self.running), num_returns=1)
         return self.running.pop(done[0]), self._get(done[0])
 
-    def close(self):
+    def close(self) -> None:
         for actor in self.actors:
             self.ray.kill(actor)
         self.actors = []

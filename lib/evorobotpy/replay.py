@@ -6,13 +6,15 @@ a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherw
 """
 import os
 
+import numpy as np
+
 from evorobotpy import display
 from evorobotpy import files
 from evorobotpy import seeding
 from evorobotpy.errors import UsageError
 
 
-def load_genotype_file(path):
+def load_genotype_file(path: str) -> np.ndarray:
     values = files.load_floats(path, "policy file")
     if values.ndim != 1:
         raise UsageError(f"{path} is not a policy file: expected a 1-d array, got shape {values.shape}")
@@ -25,17 +27,17 @@ class PngRecorder:
     def __init__(self, path):
         self.path, self.frame = path, None
 
-    def append(self, frame):
+    def append(self, frame: np.ndarray) -> None:
         self.frame = frame
 
-    def close(self):
+    def close(self) -> None:
         from evorobotpy import renderworld
         if self.frame is None:
             raise UsageError("nothing was rendered to save")
         renderworld.save_png(self.frame, self.path)
 
 
-def make_recorder(path):
+def make_recorder(path: str):  # -> PngRecorder or renderworld.FrameRecorder
     """-o FILE: .gif or .mp4 record every frame, .png keeps the last one."""
     from evorobotpy import renderworld
     if path.lower().endswith(".png"):
@@ -46,7 +48,7 @@ def make_recorder(path):
         raise UsageError(f"cannot record to {path}: {err}") from None
 
 
-def test(policy, seed, genotype_path=None, watcher=None):
+def test(policy, seed: int, genotype_path: str = None, watcher=None) -> float:
     """Run the test episodes and print the reference's lines; return the mean fitness."""
     if genotype_path:
         policy.load_genotype(load_genotype_file(genotype_path), source=genotype_path)
@@ -65,7 +67,7 @@ def test(policy, seed, genotype_path=None, watcher=None):
     return fitness
 
 
-def run(config, args):
+def run(config, args) -> None:
     """es.py -t / -T: build the problem with the right rendering and replay.
 
     -t shows the world: the Gymnasium window (or its frames when recording), or for the

@@ -19,7 +19,8 @@ import time
 import numpy as np
 
 from evorobotpy import files, runs, seeding
-from evorobotpy.evaluation import Context, Job, SerialEvaluator
+from evorobotpy.evaluation import Context, Job, Result, SerialEvaluator
+from evorobotpy.optimizer import Ask
 
 NO_FITNESS = -999999999.0
 
@@ -59,7 +60,7 @@ class Runner:
             fitness[i] = self.fold(result)
         return fitness
 
-    def fold(self, result) -> float:
+    def fold(self, result: Result) -> float:
         self.steps += result.steps
         self.policy.absorb_stats(result.norm_stats)
         return result.fitness
@@ -70,7 +71,7 @@ class Runner:
             return self.seed + t
         return seeding.derive(self.seed, seeding.EPISODES, t, index)
 
-    def jobs(self, ask, t: int) -> list:
+    def jobs(self, ask: Ask, t: int) -> list:
         """The jobs of the asked candidates, then of the centre if it is to be evaluated."""
         ntrials = self.policy.ntrials
         if ask.pairs:
@@ -110,13 +111,13 @@ class Runner:
         return figures
 
     # --- post-evaluation ---------------------------------------------------------------
-    def post_evaluate(self, params) -> None:
+    def post_evaluate(self, params: np.ndarray) -> None:
         """Queue `params` for post-evaluation on nttrials fixed episodes (seed + 100000,
         the same every generation); it runs with the next generation's jobs."""
         if self.policy.nttrials > 0:
             self.queued = np.array(params, dtype=np.float64)
 
-    def post_evaluation_job(self, params) -> Job:
+    def post_evaluation_job(self, params: np.ndarray) -> Job:
         return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params)
 
     def finish_pending(self, gfit: float = float("nan")) -> None:
@@ -138,20 +139,20 @@ class Runner:
         elif self.pending is not None:
             self.finish_pending()
 
-    def consider_best(self, fitness: float, params) -> None:
+    def consider_best(self, fitness: float, params: np.ndarray) -> None:
         if fitness > self.bestfit:
             self.bestfit = fitness
             self.policy.set_params(params)
             self.bestsol = self.policy.genotype()
 
-    def consider_bestg(self, fitness: float, params) -> None:
+    def consider_bestg(self, fitness: float, params: np.ndarray) -> None:
         if fitness > self.bestgfit:
             self.bestgfit = fitness
             self.policy.set_params(params)
             self.bestgsol = self.policy.genotype()
 
     # --- console lines and rows ---------------------------------------------------------
-    def report(self, t: int, figures: dict, gfit: float):
+    def report(self, t: int, figures: dict, gfit: float) -> tuple:
         """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
         figures["gfit"] = float(gfit)
         row = [self.steps, self.bestfit, self.bestgfit] + [figures[c] for c in self.optimizer.stat_columns]
@@ -182,7 +183,7 @@ class Runner:
         if self.pending[1] is None:
             self.finish_pending()
 
-    def run_one_generation(self):
+    def run_one_generation(self) -> tuple:
         """advance() and flush(): the generation's (row, line), for tests and benchmarks."""
         self.advance()
         self.flush()
@@ -192,21 +193,10 @@ class Runner:
         return self.steps >= self.budget
 
     def run(self) -> None:
+        """The whole run (resumed from its checkpoint if there is one)."""
         self.resume()
         print(self.optimizer.header())
-        self.started = time.time()
-        last_save = time.time()
-        while not self.finished():
-            self.advance()
-            self.save_checkpoint()
-            if time.time() - last_save > self.config.adapt.saveeach * 60:
-                self.save()
-                last_save = time.time()
-        self.flush()
-        self.save_checkpoint()
-        self.save()
-        minutes, seconds = divmod(int(self.runtime()), 60)
-        print(f"Simulation time: {minutes}m{seconds}s")
+        runs.generations(self, self.advance, before_end=self.flush)
 
     def runtime(self) -> float:
         return self.elapsed_before + time.time() - self.started

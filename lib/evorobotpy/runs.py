@@ -5,6 +5,7 @@ A checkpoint is one .npz written atomically after every generation; a run killed
 any moment resumes from the last one and gives the files an uninterrupted run gives.
 """
 import os
+import time
 
 import numpy as np
 
@@ -37,6 +38,26 @@ def missing_entry(path: str, err: KeyError) -> UsageError:
 def resuming(seed: int, generation: int, path: str) -> str:
     return (f"Resuming seed {seed} after generation {generation} from {path} "
             f"(delete it to start afresh)")
+
+
+def generations(run, advance, before_end=None) -> None:
+    """The generation loop of both runners: advance() until run.finished(), with a
+    checkpoint after every generation and the output files every saveeach minutes and
+    at the end (after before_end(), if given); then the run's time."""
+    run.started = time.time()
+    last_save = time.time()
+    while not run.finished():
+        advance()
+        run.save_checkpoint()
+        if time.time() - last_save > run.config.adapt.saveeach * 60:
+            run.save()
+            last_save = time.time()
+    if before_end is not None:
+        before_end()
+    run.save_checkpoint()
+    run.save()
+    minutes, seconds = divmod(int(run.runtime()), 60)
+    print(f"Simulation time: {minutes}m{seconds}s")
 
 
 def progress(seed: int, steps: int, budget: int, generation: int) -> str:

@@ -11,6 +11,7 @@ Generation t, with B pairs and noise std sigma:
      wdecay); Adam with bias correction moves theta.
 """
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -60,7 +61,7 @@ class Salimans(Optimizer):
         return {"theta": self.theta, "adam_m": self.adam.m, "adam_v": self.adam.v,
                 "adam_t": np.int64(self.adam.t)}
 
-    def set_state(self, state) -> None:
+    def set_state(self, state: Mapping) -> None:
         self.theta[:] = state["theta"]
         self.adam.m[:] = state["adam_m"]
         self.adam.v[:] = state["adam_v"]

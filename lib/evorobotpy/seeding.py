@@ -18,18 +18,18 @@ INIT = 12        # coevo2: the initial networks
 POSTEVAL_OFFSET = 100000   # post-evaluation and test episodes use seed + 100000, as the original
 
 
-def generator(seed, *key):
+def generator(seed: int, *key: int) -> np.random.Generator:
     """A NumPy generator for the stream (seed, key...)."""
     return np.random.default_rng(np.random.SeedSequence([seed, *key]))
 
 
-def derive(seed, *key):
+def derive(seed: int, *key: int) -> int:
     """A 31-bit integer seed for the stream (seed, key...), for environments and networks."""
     state = np.random.SeedSequence([seed, *key]).generate_state(1, dtype=np.uint32)[0]
     return int(state) & 0x7FFFFFFF
 
 
-def perturbations(seed, t, pairs, size):
+def perturbations(seed: int, t: int, pairs: int, size: int) -> np.ndarray:
     """The OpenAI-ES perturbations of generation t, one row per pair. One generator draws
     them all: any process can redraw the matrix in about a millisecond per 100k numbers,
     where a generator per row would cost more to set up than to draw from."""

@@ -6,6 +6,8 @@ the best is post-evaluated, and the worse half is replaced by mutated copies of 
 better half: rank P/2 + i <- rank i + N(0, noiseStdDev^2). With P = 2 this is a
 (1+1) stochastic hill climber that re-evaluates its parent.
 """
+from collections.abc import Mapping
+
 import numpy as np
 
 from evorobotpy import seeding
@@ -55,7 +57,7 @@ class SSS(Optimizer):
     def state(self) -> dict:
         return {"population": self.population}
 
-    def set_state(self, state) -> None:
+    def set_state(self, state: Mapping) -> None:
         self.population = np.array(state["population"])
 
 
