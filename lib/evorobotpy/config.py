@@ -43,7 +43,8 @@ class Option:
 ADAPT_OPTIONS = [
     Option("environment", str, None, "problem name: a Gymnasium id, an evorobotpy/... id or an Er task"),
     Option("import", str, "", "Python module to import first, to register extra Gymnasium ids"),
-    Option("algo", str, "Salimans", "algorithm: Salimans (OpenAI-ES), SSS, ssshc, CMAES, coevo2"),
+    Option("algo", str, "Salimans", "algorithm: Salimans (OpenAI-ES), SSS, ssshc, CMAES, coevo2, or module:Class "
+                                    "for an optimizer of your own (doc/api.md)"),
     Option("maxmsteps", float, 1.0, "budget in millions of environment steps (may be fractional)"),
     Option("sampleSize", int, 20, "OpenAI-ES: antithetic pairs per generation (0: 4+3 ln nparams); SSS: population"),
     Option("stepsize", float, 0.01, "Adam learning rate"),
@@ -56,7 +57,8 @@ ADAPT_OPTIONS = [
     Option("fromgeneration", int, 0, "kept for old .ini files; a killed run resumes from its checkpoint instead"),
     Option("nrobots", int, 1, "robots (networks) per episode; must match the Er task"),
     Option("heterogeneous", int, 0, "1: each robot has its own parameters"),
-    Option("workers", int, 0, "processes evaluating candidates (0: one per core); results do not depend on it"),
+    Option("workers", int, 0, "processes evaluating candidates (0: one per core this process may use); results "
+                               "do not depend on it"),
     Option("backend", str, "processes", "where workers run: processes (this machine) or ray (a Ray cluster)"),
     Option("ray_address", str, "", "backend = ray: address of a running cluster (empty: start Ray locally)"),
     Option("popsize", int, 80, "coevo2: individuals in each of the two populations (predators, prey)"),
