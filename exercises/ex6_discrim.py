@@ -6,10 +6,11 @@ them up. It earns 1 for every step within 100 mm of the cylinder (centre to cent
 so a good robot must tell the cylinder from the walls, go there and stay.
 
 The script writes an experiment file (xdiscrim/ErDiscrim.ini with the budget and network
-given here, and a step size and perturbation of 0.05 for a short run) into --outdir, runs bin/es.py on it, and replays the best post-evaluated
-robot (bestgS<seed>.npy) on the test episodes, printing where each one ends: the
-distance from the robot to the cylinder at the last step, and whether the robot is
-near it (< 100 mm, i.e. rewarded at the last step).
+given here, and a step size and perturbation of 0.05 for a short run) into --outdir,
+runs bin/es.py on it, and replays the best post-evaluated robot (bestgS<seed>.npy) on
+the test episodes, printing where each one ends: the distance from the robot to the
+cylinder at the last step, and whether the robot is near it (< 100 mm, i.e. rewarded at
+the last step).
 
     python3 exercises/ex6_discrim.py                          evolve 10 million steps, seed 1
     python3 exercises/ex6_discrim.py --hiddens 3              a smaller network
@@ -32,9 +33,6 @@ NEAR_MM = 100.0        # the task's reward distance: 27.5 + 12.5 + 60 mm between
 # A short run needs larger steps than the shipped file's 0.01 and 0.02 (tuned for 350
 # million steps) to get anywhere within a few million.
 SHORT_RUN_SETTINGS = {("ADAPT", "stepsize"): 0.05, ("ADAPT", "noiseStdDev"): 0.05}
-
-if BIN not in sys.path:
-    sys.path.insert(0, BIN)
 
 
 def write_experiment(path, budget, hiddens=None, architecture=None, overrides=SHORT_RUN_SETTINGS):
@@ -68,9 +66,7 @@ def evolve(ini, seed, outdir, workers=1):
 
 def make_discrim_policy(ini, genotype=None, seed=1):
     """The ErPolicy of `ini` with the genotype file loaded (or random weights from `seed`)."""
-    import config
-    import problems
-    import replay
+    from evorobotpy import config, problems, replay
     policy = problems.make_policy(config.load(ini))
     if genotype is not None:
         policy.load_genotype(replay.load_genotype_file(genotype), source=genotype)
@@ -86,7 +82,7 @@ def test_episodes(policy, seed, ntrials=None, test_noise=0.0):
     test_noise adds N(0, test_noise^2) to every infrared reading on top of the task's own
     0.03 (unclipped, as the task's own noise), to see how the robot copes with worse
     sensors. With 0 the episodes are exactly those of `es.py -t bestgS<seed>.npy`."""
-    import seeding
+    from evorobotpy import seeding
     ntrials = ntrials or (policy.nttrials if policy.nttrials > 0 else policy.ntrials)
     episode_seed = seed + seeding.POSTEVAL_OFFSET
     policy.seed_episodes(episode_seed)

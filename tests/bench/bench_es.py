@@ -12,16 +12,17 @@ import io
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # CPU time of one thread, like the episodes
-import sys  # noqa: E402
-import tempfile
-import time
-import types
+import runpy  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+import types  # noqa: E402
+
+from evorobotpy.runner import Runner  # noqa: E402
+from evorobotpy.salimans import Salimans  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [os.path.join(HERE, "..", "..", "bin"), os.path.join(HERE, "..")]
-
-from fake_policy import QuadraticPolicy  # noqa: E402
-from salimans import Salimans  # noqa: E402
+# the tests' policy whose rollout costs nothing (tests/ is not a package: read by path)
+QuadraticPolicy = runpy.run_path(os.path.join(HERE, "..", "fake_policy.py"))["QuadraticPolicy"]
 
 
 def per_generation_ms(nparams, pairs=20, generations=10):
@@ -29,8 +30,7 @@ def per_generation_ms(nparams, pairs=20, generations=10):
                                   wdecay=1, sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
     config = types.SimpleNamespace(adapt=adapt, path="bench")
     with tempfile.TemporaryDirectory() as folder:
-        algo = Salimans(QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
-        algo.start()
+        algo = Runner(Salimans, QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
         algo.started = time.time()
         best = float("inf")
         for _ in range(generations):

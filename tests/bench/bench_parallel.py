@@ -25,14 +25,13 @@ import time
 
 import numpy as np
 
+from evorobotpy import config as configuration
+from evorobotpy import evaluators, problems
+from evorobotpy.runner import Runner
+from evorobotpy.salimans import Salimans
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "bin"))
-
-import config as configuration  # noqa: E402
-import evaluation  # noqa: E402
-import problems  # noqa: E402
-from salimans import Salimans  # noqa: E402
 
 SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini")]
 TRAINED = "centroidS1.npy"
@@ -56,7 +55,7 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
     policy.reset(seed)
     if trained:
         load_trained(policy, trained)
-    evaluator = evaluation.make_evaluator(cfg, policy, workers)
+    evaluator = evaluators.make_evaluator(cfg, policy, workers)
     episode_seconds = []
     run = evaluator.run
 
@@ -66,8 +65,7 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
         return results
     evaluator.run = timed_run
     try:
-        algo = Salimans(policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
-        algo.start()
+        algo = Runner(Salimans, policy, cfg, seed, outdir="/tmp", evaluator=evaluator)
         algo.started = time.time()
         with contextlib.redirect_stdout(io.StringIO()):
             algo.run_one_generation()              # warm-up (worker start, first episodes)

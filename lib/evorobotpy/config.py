@@ -8,9 +8,13 @@ the closest valid one.
 import configparser
 import dataclasses
 import difflib
+import math
 import os
 
-from errors import UsageError
+from evorobotpy.errors import UsageError
+
+
+TYPE_NAMES = {int: "integer", float: "number", str: "text"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -20,11 +24,27 @@ class Option:
     default: object
     help: str
 
+    @property
+    def type_name(self) -> str:
+        return TYPE_NAMES[self.type]
+
+    @property
+    def default_text(self) -> str:
+        """The default as the guide and es.py's help write it."""
+        if self.default is None:
+            return "required"
+        if self.default == "":
+            return "(empty)"
+        if self.type is float:
+            return f"{self.default:g}"
+        return str(self.default)
+
 
 ADAPT_OPTIONS = [
     Option("environment", str, None, "problem name: a Gymnasium id, an evorobotpy/... id or an Er task"),
     Option("import", str, "", "Python module to import first, to register extra Gymnasium ids"),
-    Option("algo", str, "Salimans", "algorithm: Salimans (OpenAI-ES), SSS, ssshc, CMAES, coevo2"),
+    Option("algo", str, "Salimans", "algorithm: Salimans (OpenAI-ES), SSS, ssshc, CMAES, coevo2, or module:Class "
+                                    "for an optimizer of your own (doc/api.md)"),
     Option("maxmsteps", float, 1.0, "budget in millions of environment steps (may be fractional)"),
     Option("sampleSize", int, 20, "OpenAI-ES: antithetic pairs per generation (0: 4+3 ln nparams); SSS: population"),
     Option("stepsize", float, 0.01, "Adam learning rate"),
@@ -37,7 +57,8 @@ ADAPT_OPTIONS = [
     Option("fromgeneration", int, 0, "kept for old .ini files; a killed run resumes from its checkpoint instead"),
     Option("nrobots", int, 1, "robots (networks) per episode; must match the Er task"),
     Option("heterogeneous", int, 0, "1: each robot has its own parameters"),
-    Option("workers", int, 0, "processes evaluating candidates (0: one per core); results do not depend on it"),
+    Option("workers", int, 0, "processes evaluating candidates (0: one per core this process may use); results "
+                               "do not depend on it"),
     Option("backend", str, "processes", "where workers run: processes (this machine) or ray (a Ray cluster)"),
     Option("ray_address", str, "", "backend = ray: address of a running cluster (empty: start Ray locally)"),
     Option("popsize", int, 80, "coevo2: individuals in each of the two populations (predators, prey)"),
@@ -57,7 +78,8 @@ POLICY_OPTIONS = [
     Option("out_type", int, 2, "output activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("afunction", int, 2, "hidden activation: 1 logistic, 2 tanh, 3 linear, 4 binary"),
     Option("architecture", int, 0, "0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM"),
-    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 unit-norm incoming weights per unit, 2 uniform in [-wrange, wrange]"),
+    Option("winit", int, 0, "initial weights: 0 Xavier-like, 1 unit-norm incoming weights per unit, "
+                            "2 uniform in [-wrange, wrange]"),
     Option("action_noise", int, 0, "0 none, 1 Gaussian of std action_noise_range, 2 evolvable std"),
     Option("action_noise_range", float, 0.01, "standard deviation of the action noise (action_noise = 1)"),
     Option("normalize", int, 0, "1: normalise observations with running mean and std"),
@@ -67,6 +89,16 @@ POLICY_OPTIONS = [
 ]
 
 SECTIONS = {"ADAPT": ADAPT_OPTIONS, "POLICY": POLICY_OPTIONS}
+
+
+def describe_options() -> str:
+    """Every option of the .ini file with its type, default and meaning (es.py's help)."""
+    lines = [".ini options (name, type, default: meaning); doc/es.md says more:"]
+    for section, options in SECTIONS.items():
+        lines.append(f"[{section}]")
+        lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
+    lines.append("[TASK]  options of the Er tasks, passed to them as written")
+    return "\n".join(lines)
 
 
 def _attr(name):
@@ -101,11 +133,15 @@ def _convert(option, raw, path, section):
         if option.type is int:
             return int(text)
         if option.type is float:
-            return float(text)
-        return text
+            value = float(text)
+        else:
+            return text
     except ValueError:
         raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected "
                          f"{'an integer' if option.type is int else 'a number'}") from None
+    if not math.isfinite(value):    # nan or inf: no budget, step size or noise means that
+        raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected a finite number")
+    return value
 
 
 def _read_section(parser, section, options, path):
@@ -121,7 +157,7 @@ def _read_section(parser, section, options, path):
     return values
 
 
-def load(path):
+def load(path: str) -> Config:
     """Parse and validate `path`; raise UsageError with a one-line reason on bad input."""
     if not os.path.isfile(path):
         raise UsageError(f"the .ini file {path} does not exist")
@@ -135,6 +171,28 @@ def load(path):
             close = difflib.get_close_matches(section, list(SECTIONS) + ["TASK"], n=1)
             hint = f"; did you mean [{close[0]}]?" if close else ""
             raise UsageError(f"{path}: unknown section [{section}]{hint}")
+    return _from_parser(parser, path)
+
+
+def from_options(label: str = "options", **options) -> Config:
+    """A Config from keyword options, as if they were written in an .ini file: names of
+    [ADAPT] and [POLICY] options, in any case (`environment="CartPole-v1"`,
+    `maxmsteps=0.05`, `nhiddens=10`). Validated as .ini files are; `label` stands for
+    the file's name in the error messages."""
+    sections = {name: {} for name in SECTIONS}
+    known = {o.name.lower(): section for section, opts in SECTIONS.items() for o in opts}
+    for key, value in options.items():
+        if key.lower() not in known:
+            close = difflib.get_close_matches(key.lower(), known, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]}?" if close else ""
+            raise UsageError(f"{label}: unknown option {key}{hint}")
+        sections[known[key.lower()]][key] = str(value)
+    parser = configparser.ConfigParser(interpolation=None)
+    parser.read_dict(sections)
+    return _from_parser(parser, label)
+
+
+def _from_parser(parser, path):
     adapt = _read_section(parser, "ADAPT", ADAPT_OPTIONS, path)
     policy = _read_section(parser, "POLICY", POLICY_OPTIONS, path)
     if not adapt["environment"]:
@@ -163,6 +221,11 @@ def _validate(config):
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),
         (p.nhiddens >= 0, "[POLICY] nhiddens must be >= 0"),
+        # a recurrent or LSTM layer of no units is no network (0 hidden units is a
+        # perceptron for feed-forward networks, and outputs recurrent on themselves for
+        # fully recurrent ones)
+        (p.nhiddens >= 1 or p.architecture in (0, 2),
+         f"[POLICY] nhiddens must be >= 1 with architecture = {p.architecture}"),
         (p.nlayers >= 1, "[POLICY] nlayers must be >= 1"),
         (p.architecture in (0, 1, 2, 3), "[POLICY] architecture must be 0, 1, 2 or 3"),
         (p.afunction in (1, 2, 3, 4), "[POLICY] afunction must be 1, 2, 3 or 4"),

@@ -1,0 +1,68 @@
+"""OpenAI-ES (Salimans et al. 2017): antithetic Gaussian perturbations of a centroid,
+centred-rank fitness shaping and an Adam step along the estimated gradient.
+
+Generation t, with B pairs and noise std sigma:
+  1. perturbations e_b ~ N(0, I), candidates theta + sigma e_b and theta - sigma e_b;
+  2. both members of a pair see the same episodes (all candidates do if sameenvcond);
+  3. utilities u = rank/(2B-1) - 0.5 (rank 0 = worst), pair weight w_b = u+ - u-;
+  4. the centroid is evaluated (unless evalCenter = 0) and the better of it and the
+     best sample is post-evaluated on nttrials fixed episodes (seed + 100000);
+  5. gradient g = sum_b w_b e_b / (2 B sigma); descent direction -g (+ 0.005 theta with
+     wdecay); Adam with bias correction moves theta.
+"""
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from evorobotpy import openai_es, seeding
+from evorobotpy.openai_es import Adam, centered_ranks  # noqa: F401  (the update's parts, for tests)
+from evorobotpy.optimizer import Ask, Optimizer
+
+
+class Salimans(Optimizer):
+    name = "Salimans"
+    summary = "centroid {centroid:.2f} bestsam {bestsam:.2f} avg {avg:.2f} weightsize {weightsize:.2f}"
+
+    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+        super().__init__(center, config, seed)
+        size = config.adapt.samplesize
+        self.pairs = size if size > 0 else 4 + int(math.floor(3 * math.log(len(center))))
+        self.sigma = config.adapt.noisestddev
+        self.theta = np.array(center, dtype=np.float64)
+        self.adam = Adam(len(center), config.adapt.stepsize)
+        self.noise = None
+
+    def header(self) -> str:
+        a = self.config.adapt
+        return (f"Salimans: seed {self.seed} maxmsteps {a.maxmsteps:g} batchSize {self.pairs} "
+                f"stepsize {a.stepsize:g} noiseStdDev {self.sigma:g} wdecay {a.wdecay} "
+                f"sameEnvCond {a.sameenvcond} nparams {len(self.theta)}")
+
+    def ask(self, generation: int) -> Ask:
+        """Antithetic pairs around theta; any process can redraw the noise from (seed, t)."""
+        self.noise = seeding.perturbations(self.seed, generation, self.pairs, len(self.theta))
+        return Ask(pairs=self.pairs, center=self.theta, sigma=self.sigma, noise=self.noise)
+
+    def tell(self, fitness: np.ndarray) -> dict:
+        openai_es.update(self.theta, self.adam, self.noise, fitness, self.sigma,
+                         self.config.adapt.wdecay == 1)
+        return {"weightsize": float(np.mean(np.abs(self.theta)))}
+
+    @property
+    def center(self) -> np.ndarray:
+        return self.theta
+
+    def snapshot(self) -> dict:
+        """Saved every saveeachg generations: S<s>G<g>.npy, S<s>G<g>m.npy, S<s>G<g>v.npy."""
+        return {"": self.theta, "m": self.adam.m, "v": self.adam.v}
+
+    def state(self) -> dict:
+        return {"theta": self.theta, "adam_m": self.adam.m, "adam_v": self.adam.v,
+                "adam_t": np.int64(self.adam.t)}
+
+    def set_state(self, state: Mapping) -> None:
+        self.theta[:] = state["theta"]
+        self.adam.m[:] = state["adam_m"]
+        self.adam.v[:] = state["adam_v"]
+        self.adam.t = int(state["adam_t"])
