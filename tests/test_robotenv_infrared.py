@@ -70,8 +70,10 @@ def test_activation_rises_monotonically_as_an_object_approaches(model, angles, w
 @pytest.mark.parametrize("model", ["khepera", "marxbot"])
 def test_original_reading_shifts_cylinders_and_robots_and_cuts_off_at_the_last_row(model):
     initdist, last = INITDIST[model], {"khepera": 45.0, "marxbot": 104.0}[model]
+    def header(cls, g, r=12.5):
+        return ir_response(model, cls, g, 0.3, r)
+
     for gap in (2.0, 7.0, 15.0, 30.0):
-        header = lambda cls, g, r=12.5: ir_response(model, cls, g, 0.3, r)
         assert np.array_equal(ir_reading(model, "scylinder", gap, 0.3, 12.5),
                               header("scylinder", gap + 2 * initdist)
                               if gap + 2 * initdist < last else np.zeros(8))

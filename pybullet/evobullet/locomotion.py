@@ -23,7 +23,7 @@ Shared definitions (all per step of 4 physics sub-steps, dt = 0.0165 s):
 | env | reward | terminated when |
 |-----|--------|-----------------|
 | Hopper, Walker2D | progress | z <= 0.8 or abs(pitch) >= 1.0 |
-| HalfCheetah | progress - 0.1 joints_at_limit | z < 0.3, abs(pitch) > 1.0, or a thigh or shin touched the ground in the step before |
+| HalfCheetah | progress - 0.1 joints_at_limit | z < 0.3, abs(pitch) > 1.0, or a thigh or shin down a step before |
 | Ant | progress + 0.01 - 0.01 mean(a^2) - 0.1 joints_at_limit | z <= 0.26 |
 | Humanoid | progress' + 1 + feet - 0.1 joints_at_limit - 0.1 angle_to_target^2 | z <= 0.78 |
 
