@@ -1,5 +1,5 @@
 # Two commands set everything up on a fresh machine (Python >= 3.10, a C++ compiler, make):
-#   make demo   installs into ./venv, evolves a CartPole controller (xcartpole/, seed 1) and replays it
+#   make demo   installs into ./venv, evolves a CartPole controller (xcartpole/cartpole.ini, seed 1, in demo/) and replays it
 #   make test   installs into ./venv and runs the test suite, then the installed-wheel test
 VENV ?= venv
 PYTHON = $(VENV)/bin/python
@@ -18,7 +18,7 @@ $(VENV)/.installed: $(SOURCES)
 	touch $@
 
 demo: install
-	cd xcartpole && ../$(PYTHON) ../bin/es.py -f cartpole.ini -s 1 && ../$(PYTHON) ../bin/es.py -f cartpole.ini -s 1 -t bestgS1.npy
+	mkdir -p demo && cd demo && ../$(PYTHON) ../bin/es.py -f ../xcartpole/cartpole.ini -s 1 && ../$(PYTHON) ../bin/es.py -f ../xcartpole/cartpole.ini -s 1 -t bestgS1.npy
 
 test: install
 	$(PYTHON) -m pytest
