@@ -19,7 +19,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xcartpole", "cartpole.ini", 11, None),
     *[("xcartpole", "cartpole.ini", seed, None) for seed in range(1, 11)],
     ("xacrobot", "acrobot.ini", 1, None),
-    ("xmountaincarcontinuous", "mountaincarcontinuous.ini", 1, 95.84),
+    *[("xmountaincarcontinuous", "mountaincarcontinuous.ini", seed, None) for seed in range(1, 11)],
     ("xpendulum", "pendulum.ini", 1, None),
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
