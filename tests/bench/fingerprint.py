@@ -6,9 +6,10 @@
 
 Records, with fixed seeds: 200 ErDiscrim episodes of the shipped xdiscrim robot and 200 of
 a Xavier-initialised one (returns, steps, final robot pose and cylinder), 100 ErDpole
-episodes of LSTM 3-10-1 networks, and 300 steps of networks of every architecture and
+episodes of LSTM 3-10-1 networks (and their last drawing records), 40 ErPredprey episodes
+of random predator-prey network pairs (with the final display list), and 300 steps of networks of every architecture and
 output function fed random inputs (all outputs and neuron activations). Compares every
-value bit for bit (NaN equal to NaN).
+value bit for bit (NaN equal to NaN); a part missing from REF is reported, not compared.
 """
 import os
 import sys
@@ -17,6 +18,7 @@ import numpy as np
 
 import ErDiscrim
 import ErDpole
+import ErPredprey
 import net
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -46,7 +48,8 @@ def discrim_episodes(genotype=None, seed=1, episodes=200):
 def dpole_episodes(episodes=100):
     task = ErDpole.PyErProblem()
     obs, act, done = np.zeros(3, np.float32), np.zeros(1, np.float32), np.zeros(1, np.int32)
-    task.copyObs(obs), task.copyAct(act), task.copyDone(done)
+    dobj = np.zeros(90)
+    task.copyObs(obs), task.copyAct(act), task.copyDone(done), task.copyDobj(dobj)
     task.seed(3)
     rows = []
     for k in range(episodes):
@@ -54,7 +57,24 @@ def dpole_episodes(episodes=100):
         params = np.random.default_rng(k).normal(0, 1.0, n.computeParameters())
         n.copyGenotype(params), n.copyInput(obs), n.copyOutput(act)
         total, steps = task.run_episode(n, 1000)
-        rows.append([total, steps, *obs, *act])
+        task.render()
+        rows.append([total, steps, *obs, *act, *dobj])
+    return np.array(rows)
+
+
+def predprey_episodes(episodes=40):
+    task = ErPredprey.PyErProblem(400)
+    obs, act, done = np.zeros(48, np.float32), np.zeros(4, np.float32), np.zeros(1, np.int32)
+    dobj = np.zeros(200)
+    task.copyObs(obs), task.copyAct(act), task.copyDone(done), task.copyDobj(dobj)
+    rows = []
+    for k in range(episodes):
+        n = net.PyEvonet(2, 1, 24, 10, 2, 1, 0, 1, 2, 2, 2, 0, 0, 0, 0, 0.0, 1.0, 1, -1.0, 1.0)
+        params = np.random.default_rng(100 + k).normal(0, 0.8, n.computeParameters())
+        n.copyGenotype(params), n.copyInput(obs), n.copyOutput(act)
+        total, steps = task.run_episode(n, 400)
+        task.render()
+        rows.append([total, steps, *task.pose(0), *task.pose(1), *obs, *act, *dobj])
     return np.array(rows)
 
 
@@ -86,7 +106,7 @@ def network_steps():
 def main():
     shipped = np.load(os.path.join(ROOT, "xdiscrim", "bestgS1.npy"))
     data = {"discrim_shipped": discrim_episodes(shipped, 11), "discrim_xavier": discrim_episodes(),
-            "dpole": dpole_episodes(), "nets": network_steps()}
+            "dpole": dpole_episodes(), "predprey": predprey_episodes(), "nets": network_steps()}
     np.savez(sys.argv[1], **data)
     d = data["discrim_shipped"]
     print(f"shipped xdiscrim: mean return {d[:, 0].mean():.3f}, mean steps {d[:, 1].mean():.1f}")
@@ -94,6 +114,9 @@ def main():
         ref = np.load(sys.argv[2])
         same = True
         for k, v in data.items():
+            if k not in ref:
+                print(f"  {k}: not in {sys.argv[2]}")
+                continue
             r = ref[k]
             equal = r.shape == v.shape and np.array_equal(r.view(np.uint64), v.view(np.uint64))
             print(f"  {k}: {'bit-identical' if equal else 'DIFFERENT'} ({v.size} values)")
