@@ -3,7 +3,7 @@
 #   make test   installs into ./venv and runs the test suite, then the installed-wheel test
 VENV ?= venv
 PYTHON = $(VENV)/bin/python
-SOURCES = setup.py pyproject.toml $(shell find lib -name '*.cpp' -o -name '*.h' -o -name '*.pyx' -o -name '*.pxd')
+SOURCES = setup.py pyproject.toml $(shell find lib -name '*.cpp' -o -name '*.h' -o -name '*.pyx' -o -name '*.pxd' -o -name '*.pxi')
 
 .PHONY: install demo test bench
 

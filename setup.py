@@ -1,8 +1,8 @@
 """Builds the C++ core of evorobotpy: the network library `net` and the Er robot tasks.
 
 `pip install -e .` is the whole build: Cython translates each .pyx, the C++ compiler
-builds it with the library sources it wraps, and the modules land where Python finds
-them from any folder (`import net`).
+builds the core (evocore, every C++ source once) and the reference modules that re-export
+it, and the modules land where Python finds them from any folder (`import net`).
 """
 import os
 import sysconfig
@@ -21,30 +21,33 @@ CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-fun
 # GCC spreads the link-time step over the cores with =auto, which clang does not accept
 _CXX = os.environ.get("CXX") or sysconfig.get_config_var("CXX") or ""
 LINK_FLAGS = ["-O3", "-flto" if "clang" in _CXX else "-flto=auto"]
-EVONET = ["lib/evonet/evonet.cpp"]
-INCLUDES = [numpy.get_include(), "lib/evonet", "lib/common"]
+INCLUDES = [numpy.get_include(), "lib/core", "lib/evonet", "lib/common", "lib/erdpole", "lib/robot-env"]
 
 
-def cpp_module(name, pyx, sources):
+def cpp_module(name, pyx, sources=()):
     """A Cython module compiled together with the C++ files it wraps."""
-    return Extension(name, [pyx] + sources, language="c++",
-                     include_dirs=INCLUDES + sorted({s.rsplit("/", 1)[0] for s in sources}),
+    return Extension(name, [pyx] + list(sources), language="c++", include_dirs=INCLUDES,
                      extra_compile_args=CXX_FLAGS, extra_link_args=LINK_FLAGS,
                      define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")])
 
 
-ROBOT_ENV = ["lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.cpp", "sensors.cpp")]
+# Every C++ source is compiled once, into the core: one copy of each class in the process.
+CORE = ["lib/evonet/evonet.cpp", "lib/erdpole/dpole.cpp"] + [
+    "lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.cpp", "sensors.cpp",
+                                   "erdiscrim.cpp", "erpredprey.cpp")]
 
 EXTENSIONS = [
-    cpp_module("net", "lib/evonet/net.pyx", EVONET),
-    cpp_module("ErDpole", "lib/erdpole/ErDpole.pyx", EVONET + ["lib/erdpole/dpole.cpp"]),
-    cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erdiscrim.cpp"]),
-    cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx", EVONET + ROBOT_ENV + ["lib/robot-env/erpredprey.cpp"]),
+    cpp_module("evocore", "lib/core/evocore.pyx", CORE),
+    # the reference module names, re-exporting the core's classes
+    cpp_module("net", "lib/evonet/net.pyx"),
+    cpp_module("ErDpole", "lib/erdpole/ErDpole.pyx"),
+    cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx"),
+    cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx"),
 ]
 
 setup(
     ext_modules=cythonize(EXTENSIONS, build_dir="build/cython",
-                          include_path=["lib/evonet", "lib/common"],
+                          include_path=INCLUDES[1:],
                           compiler_directives={"language_level": 3, "boundscheck": False,
                                                "wraparound": False}),
 )

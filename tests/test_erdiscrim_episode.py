@@ -91,3 +91,27 @@ def test_run_episode_checks_the_network():
     fresh = ErDiscrim.PyErProblem()
     with pytest.raises(RuntimeError, match="copyObs"):
         fresh.run_episode(n, 10)
+
+
+def test_threads_give_the_sequential_results():
+    """run_episode releases the GIL (as every task's does); tasks and networks share no
+    state, so episodes run in threads give exactly the sequential numbers."""
+    import threading
+
+    def episodes(seed):
+        env, n, *_ = setup(seed)
+        env.seed(seed)
+        return [(env.run_episode(n, 300), env.pose(), env.cylinder()) for _ in range(8)]
+
+    seeds = [1, 2, 3, 4]
+    expected = [episodes(s) for s in seeds]
+    got = [None] * len(seeds)
+
+    def worker(k):
+        got[k] = episodes(seeds[k])
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(seeds))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == expected

@@ -1,6 +1,6 @@
-# Checks for the NumPy buffers a task module hands to C++ (observation, action,
-# done, display list). Inline only, so `from taskbuffers cimport checked_buffer`
-# needs no extra compiled module.
+# The one check for the NumPy buffers handed to C++: the network's (genotype, inputs,
+# outputs, activations, normalisation) and the tasks' (observation, action, done, display
+# list). Inline only, so `from taskbuffers cimport checked_buffer` needs no compiled module.
 
 
 cdef inline object checked_buffer(object arr, object dtype, Py_ssize_t size, bint at_least,

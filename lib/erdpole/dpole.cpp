@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "records.h"
 #include "sincos.h"
 
 // Forced inlining lets the compiler keep the RK4 stages in registers instead of passing
@@ -18,18 +19,13 @@ namespace {
 using M = DpoleModel;
 
 // Drawing layout (pixels, y up): 50 px per metre, track centre at x = 200 px.
-constexpr double kPixelsPerMetre = 50.0;
+constexpr double kPixelsPerMetre = DpoleTask::kPixelsPerMetre;
 constexpr double kCentreX = 200.0;
 constexpr double kTrackY = 100.0;
 constexpr double kCartHalfWidth = 12.0;
 constexpr double kCartHeight = 10.0;
 constexpr double kWheelRadius = 3.0;
-
-void put(double* rec, double type, double a, double b, double c, double d,
-         double r, double g, double bl) {
-    rec[0] = type; rec[1] = a; rec[2] = b; rec[3] = c; rec[4] = d;
-    rec[5] = r; rec[6] = g; rec[7] = bl; rec[8] = 0.0; rec[9] = 0.0;
-}
+using State = std::array<double, M::state_size>;
 }  // namespace
 
 // Per-pole constants of the equations, so a derivative evaluation has no division but one.
@@ -47,7 +43,7 @@ constexpr PoleTerms kPole[2] = {
 };
 
 // One sin and one cos per pole; one division; no branches but the range test in sinCos.
-DPOLE_INLINE void Dpole::derivatives(const State& s, double force, State& ds) {
+DPOLE_INLINE void derivatives(const State& s, double force, State& ds) {
     double num = force;
     double den = M::cart_mass + M::pole_mass[0] + M::pole_mass[1];
     double sin_th[2], cos_th[2], fric[2];
@@ -68,7 +64,7 @@ DPOLE_INLINE void Dpole::derivatives(const State& s, double force, State& ds) {
     }
 }
 
-DPOLE_INLINE void Dpole::rk4(State& s, double force) {
+DPOLE_INLINE void rk4(State& s, double force) {
     constexpr double h = M::tau, half = 0.5 * M::tau;
     State k1, k2, k3, k4, tmp;
     derivatives(s, force, k1);
@@ -82,80 +78,69 @@ DPOLE_INLINE void Dpole::rk4(State& s, double force) {
 }
 
 // Written as "not inside" so that a NaN state (e.g. from a NaN action) counts as failure.
-bool Dpole::failed() const {
-    const bool inside = std::fabs(state_[0]) <= M::track_limit &&
-                        std::fabs(state_[2]) <= M::angle_limit &&
-                        std::fabs(state_[4]) <= M::angle_limit;
+static bool failed(const State& x) {
+    const bool inside = std::fabs(x[0]) <= M::track_limit &&
+                        std::fabs(x[2]) <= M::angle_limit &&
+                        std::fabs(x[4]) <= M::angle_limit;
     return !inside;
 }
 
-void Dpole::writeObservation() const {
-    obs_[0] = static_cast<float>(state_[0] / M::x_scale);
-    obs_[1] = static_cast<float>(state_[2] / M::angle_scale);
-    obs_[2] = static_cast<float>(state_[4] / M::angle_scale);
+void DpoleTask::observe(const DpoleState& s, float* obs) {
+    obs[0] = static_cast<float>(s.x[0] / M::x_scale);
+    obs[1] = static_cast<float>(s.x[2] / M::angle_scale);
+    obs[2] = static_cast<float>(s.x[4] / M::angle_scale);
 }
 
-// U(-r, r) from the top 53 bits of one draw: same numbers on every platform.
-double Dpole::uniform(double half_range) {
-    const double u = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-    return half_range * (2.0 * u - 1.0);
+// U(-r, r) from the top 53 bits of one draw (Rng::uniform): the same numbers on every
+// platform, and those std::mt19937_64 gave before (Rng's engine is that generator).
+void DpoleTask::reset(DpoleState& s, float* obs) {
+    for (int j = 0; j < M::state_size; ++j) s.x[j] = M::init_range[j] * (2.0 * s.rng.uniform() - 1.0);
+    s.done = false;
+    observe(s, obs);
 }
 
-void Dpole::reset() {
-    for (int j = 0; j < M::state_size; ++j) state_[j] = uniform(M::init_range[j]);
-    done_ = false;
-    if (obs_) writeObservation();
-    if (done_buf_) *done_buf_ = 0;
+void DpoleTask::set_state(DpoleState& s, const State& x, float* obs) {
+    s.x = x;
+    s.done = false;
+    observe(s, obs);
 }
 
-void Dpole::setState(const State& s) {
-    state_ = s;
-    done_ = false;
-    if (obs_) writeObservation();
-    if (done_buf_) *done_buf_ = 0;
-}
-
-double Dpole::step() {
+double DpoleTask::step(DpoleState& s, const float* act, float* obs) {
     // The reference applied F = 10 * action without clipping; we clip to [-1, 1]
     // (a NaN action stays NaN and ends the episode through failed()).
-    double a = act_[0];
+    double a = act[0];
     if (a > 1.0) a = 1.0;
     if (a < -1.0) a = -1.0;
     const double force = M::force_magnitude * a;
-    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4(state_, force);
-    done_ = failed();
-    writeObservation();
-    *done_buf_ = done_ ? 1 : 0;
-    return done_ ? 0.0 : 1.0;
+    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4(s.x, force);
+    s.done = failed(s.x);
+    observe(s, obs);
+    return s.done ? 0.0 : 1.0;
 }
 
-void Dpole::render(double* out) const {
-    const double cx = kCentreX + kPixelsPerMetre * state_[0];
+bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {
+    const double cx = kCentreX + kPixelsPerMetre * s.x[0];
     const double left = kCentreX - kPixelsPerMetre * M::track_limit;
     const double right = kCentreX + kPixelsPerMetre * M::track_limit;
     const double top = kTrackY + kWheelRadius + kCartHeight;
-    double* rec = out;
+    RecordWriter w(out, capacity_doubles);
     // track and its two end stops (grey, black)
-    put(rec, 2, left, kTrackY, right, kTrackY, 0.5, 0.5, 0.5); rec += record_size;
-    put(rec, 2, left, kTrackY - 5, left, kTrackY + 25, 0.0, 0.0, 0.0); rec += record_size;
-    put(rec, 2, right, kTrackY - 5, right, kTrackY + 25, 0.0, 0.0, 0.0); rec += record_size;
+    w.put(2, left, kTrackY, right, kTrackY, 0.5, 0.5, 0.5);
+    w.put(2, left, kTrackY - 5, left, kTrackY + 25, 0.0, 0.0, 0.0);
+    w.put(2, right, kTrackY - 5, right, kTrackY + 25, 0.0, 0.0, 0.0);
     // cart body (blue) and wheels (black)
-    put(rec, 4, cx - kCartHalfWidth, kTrackY + kWheelRadius, cx + kCartHalfWidth, top, 0.2, 0.3, 0.8);
-    rec += record_size;
-    put(rec, 3, cx - 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
-    rec += record_size;
-    put(rec, 3, cx + 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
-    rec += record_size;
+    w.put(4, cx - kCartHalfWidth, kTrackY + kWheelRadius, cx + kCartHalfWidth, top, 0.2, 0.3, 0.8);
+    w.put(3, cx - 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
+    w.put(3, cx + 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
     // poles from the hinge on top of the cart; positive angles lean right (red long, green short)
     const double colours[2][3] = {{0.8, 0.1, 0.1}, {0.1, 0.6, 0.1}};
     for (int i = 0; i < 2; ++i) {
-        const double th = state_[2 + 2 * i];
+        const double th = s.x[2 + 2 * i];
         const double len = 2.0 * M::pole_half_length[i] * kPixelsPerMetre;
-        put(rec, 2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
-            colours[i][0], colours[i][1], colours[i][2]);
-        rec += record_size;
+        w.put(2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
+              colours[i][0], colours[i][1], colours[i][2]);
     }
-    put(rec, 0, 0, 0, 0, 0, 0, 0, 0);  // end of the list
+    return w.finish();
 }
 
 }  // namespace evo

@@ -2,13 +2,16 @@
 //
 // The physics follows the classical Wieland equations as used by evorobotpy's ErDpole:
 // two poles hinged on one cart, integrated with classical Runge-Kutta (two steps of
-// 0.01 s per control step). `DpoleModel` holds the constants of the system, `Dpole`
-// holds one episode's state, its own random generator and views of the caller's
-// buffers; nothing is shared between instances.
+// 0.01 s per control step). As in the robot tasks, the description (`DpoleModel`: the
+// constants of the system) is apart from one episode (`DpoleState`: the state, its
+// random generator, done); `DpoleTask` holds the functions on an episode and `Dpole`
+// pairs one episode with the caller's buffers.
 #pragma once
 #include <array>
 #include <cstdint>
-#include <random>
+
+#include "rng.h"
+#include "task_buffers.h"
 
 namespace evo {
 
@@ -37,52 +40,71 @@ struct DpoleModel {
     static constexpr int state_size = 6;
 };
 
-class Dpole {
-public:
-    using State = std::array<double, DpoleModel::state_size>;  // x, xd, th1, th1d, th2, th2d
+// One episode: the state, the random generator that draws the starts, done.
+struct DpoleState {
+    std::array<double, DpoleModel::state_size> x{};  // x, xd, th1, th1d, th2, th2d
+    Rng rng;
+    bool done = false;
+};
 
+// The task's functions on an episode; DpoleModel holds everything they read.
+struct DpoleTask {
+    static constexpr double kPixelsPerMetre = 50.0;
     // Records written by render(): 8 drawing records and the closing type-0 record.
     static constexpr int render_records = 9;
-    static constexpr int record_size = 10;
 
-    explicit Dpole(uint64_t seed = 0) : rng_(seed) {}
+    // Draws a new initial state and writes the first observation.
+    static void reset(DpoleState& s, float* obs);
+    // Reads the action, advances one control step, writes the observation. Returns 1
+    // while balancing, 0 on the step that fails (which sets s.done).
+    static double step(DpoleState& s, const float* act, float* obs);
+    static void set_state(DpoleState& s, const std::array<double, DpoleModel::state_size>& x,
+                          float* obs);
+    static void observe(const DpoleState& s, float* obs);
+    static bool render(const DpoleState& s, double* out, int capacity_doubles);
+};
 
-    void seed(uint64_t s) { rng_.seed(s); }
+// One episode with the caller's buffers: the task object of the Python module and of
+// run_episode.
+class Dpole {
+public:
+    using State = std::array<double, DpoleModel::state_size>;
+    static constexpr int kInputs = DpoleModel::ninputs, kOutputs = DpoleModel::noutputs,
+                         kRobots = 1;
 
-    // Caller-owned buffers (sizes are checked by the wrapper): observation 3 floats,
-    // action 1 float, done 1 int32.
-    void setObservationBuffer(float* obs) { obs_ = obs; }
-    void setActionBuffer(const float* act) { act_ = act; }
-    void setDoneBuffer(int32_t* done) { done_buf_ = done; }
-    bool buffersReady() const { return obs_ && act_ && done_buf_; }
+    explicit Dpole(uint64_t seed = 0) { state_.rng.seed(seed); }
 
-    // Draws a new initial state and writes the first observation; done = 0.
-    void reset();
-    // Reads the action, advances one control step, writes observation and done.
-    // Returns 1 while balancing, 0 on the step that fails.
-    double step();
-    bool done() const { return done_; }
+    void seed(uint64_t s) { state_.rng.seed(s); }
+    TaskBuffers& buffers() { return buf_; }
+
+    void reset() {
+        DpoleTask::reset(state_, buf_.obs);
+        *buf_.done = 0;
+    }
+    double step() {
+        const double reward = DpoleTask::step(state_, buf_.act, buf_.obs);
+        *buf_.done = state_.done ? 1 : 0;
+        return reward;
+    }
+    bool done() const { return state_.done; }
 
     // Direct access to the state, for tests and for starting from chosen states.
-    const State& state() const { return state_; }
-    void setState(const State& s);
-
-    // Fills `out` (at least render_records * record_size doubles) with drawing records.
-    void render(double* out) const;
+    const State& state() const { return state_.x; }
+    // Sets the state, clears done, writes observation and done flag (those registered).
+    void set_state(const State& x) {
+        state_.x = x;
+        state_.done = false;
+        if (buf_.obs) DpoleTask::observe(state_, buf_.obs);
+        if (buf_.done) *buf_.done = 0;
+    }
+    int render_records_needed() const { return DpoleTask::render_records; }
+    bool render(double* out, int capacity_doubles) const {
+        return DpoleTask::render(state_, out, capacity_doubles);
+    }
 
 private:
-    static void derivatives(const State& s, double force, State& ds);
-    static void rk4(State& s, double force);
-    bool failed() const;
-    void writeObservation() const;
-    double uniform(double half_range);
-
-    std::mt19937_64 rng_;
-    State state_{};
-    bool done_ = false;
-    float* obs_ = nullptr;
-    const float* act_ = nullptr;
-    int32_t* done_buf_ = nullptr;
+    DpoleState state_;
+    TaskBuffers buf_;
 };
 
 }  // namespace evo

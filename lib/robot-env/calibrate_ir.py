@@ -147,7 +147,7 @@ def header_text(fits):
         "// on real robots (see doc/infrared.md). Generated file: re-run the script, do not edit.",
         "#pragma once",
         "",
-        "namespace robotenv {",
+        "namespace evo {",
         "",
         "struct IrClassConstants {",
         "    double gain, range, dist_p, dist_q, aperture, angle_m, angle_n, mount;",
@@ -182,7 +182,7 @@ def header_text(fits):
         lines.append("    {%.9g, %.9g, %d}," % rows)
         lines.append("};")
         lines.append("")
-    lines.append("}  // namespace robotenv")
+    lines.append("}  // namespace evo")
     return "\n".join(lines) + "\n"
 
 

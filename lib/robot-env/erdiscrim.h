@@ -1,5 +1,11 @@
 // ErDiscrim: a Khepera in a 400 x 400 mm arena must find a small cylinder and stay
 // within 100 mm of its centre; any collision ends the episode.
+//
+// ErDiscrimModel is the task's description (arena, the cylinder's and the robot's
+// models, options): read-only while episodes run, so any number of them can share one.
+// ErDiscrimState is one episode (robot pose, where the cylinder was placed, random
+// generator, done). ErDiscrim pairs one of each with the caller's buffers: the task
+// object of the Python module and of run_episode.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -7,10 +13,11 @@
 #include "ir_model.h"
 #include "rng.h"
 #include "robot.h"
+#include "scene.h"
 #include "task_buffers.h"
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 // What an experiment may change ([TASK] options; the defaults are the reference's task).
 struct ErDiscrimOptions {
@@ -20,46 +27,77 @@ struct ErDiscrimOptions {
     bool clip_actions = false;          // clip the wheel commands to [low, high]
 };
 
-class ErDiscrim {
-public:
+struct ErDiscrimState {
+    std::vector<Robot> robots;  // the one robot, as the simulator's functions take them
+    Object cylinder;            // placed at reset
+    Rng rng;
+    bool done = false;
+};
+
+struct ErDiscrimModel {
     static constexpr int kInputs = 8, kOutputs = 2, kRobots = 1;
     static constexpr double kLow = -1.0, kHigh = 1.0;
     static constexpr double kNearDistance = 27.5 + 12.5 + 60.0;  // mm between centres
+    static constexpr double kPixelsPerMm = 1.0;
 
-    ErDiscrim();
-    ErDiscrimOptions& options() { return options_; }
+    World arena;      // the four walls
+    Object cylinder;  // its size and colour; reset places a copy
+    Robot robot;      // its model and colour
+    ErDiscrimOptions options;
+
+    ErDiscrimModel();
+    ErDiscrimState new_state(uint64_t seed = 0) const;
+    Scene scene(const ErDiscrimState& s) const { return Scene(arena, &s.cylinder, 1); }
+
     // Every observation lies within these bounds (the noise of the Gaussian generator is
-    // bounded, evo::Rng::kGaussianBound).
+    // bounded, Rng::kGaussianBound).
     double observation_low() const {
-        return options_.clip_observations ? 0.0 : -options_.ir_noise * evo::Rng::kGaussianBound;
+        return options.clip_observations ? 0.0 : -options.ir_noise * Rng::kGaussianBound;
     }
     double observation_high() const {
-        return options_.clip_observations ? 1.0 : 1.0 + options_.ir_noise * evo::Rng::kGaussianBound;
+        return options.clip_observations ? 1.0 : 1.0 + options.ir_noise * Rng::kGaussianBound;
     }
-    void seed(uint64_t s) { rng_.seed(s); }
-    TaskBuffers& buffers() { return buf_; }
 
-    void reset();
-    double step();
-    bool done() const { return done_; }
+    void reset(ErDiscrimState& s, float* obs) const;
+    // reads act[0..1], moves the robot, writes obs; returns the reward
+    double step(ErDiscrimState& s, const float* act, float* obs) const;
+    void observe(ErDiscrimState& s, float* obs) const;
     int render_records_needed() const;
-    bool render(double* dobj, int capacity_doubles) const;
-
-    // direct access, for tests that place things by hand
-    World& world() { return world_; }
-    std::vector<Robot>& robots() { return robots_; }
-    int cylinder_index() const { return cylinder_; }
-    void observe();
-
-private:
-
-    World world_;
-    int cylinder_;
-    std::vector<Robot> robots_;
-    evo::Rng rng_;
-    TaskBuffers buf_;
-    ErDiscrimOptions options_;
-    bool done_ = false;
+    bool render(const ErDiscrimState& s, double* dobj, int capacity_doubles) const;
 };
 
-}  // namespace robotenv
+class ErDiscrim {
+public:
+    static constexpr int kInputs = ErDiscrimModel::kInputs, kOutputs = ErDiscrimModel::kOutputs,
+                         kRobots = ErDiscrimModel::kRobots;
+
+    ErDiscrim() : state_(model_.new_state()) {}
+    ErDiscrimModel& model() { return model_; }
+    ErDiscrimOptions& options() { return model_.options; }
+    ErDiscrimState& state() { return state_; }
+    void seed(uint64_t s) { state_.rng.seed(s); }
+    TaskBuffers& buffers() { return buf_; }
+
+    void reset() {
+        model_.reset(state_, buf_.obs);
+        *buf_.done = 0;
+    }
+    double step() {
+        const double reward = model_.step(state_, buf_.act, buf_.obs);
+        *buf_.done = state_.done ? 1 : 0;
+        return reward;
+    }
+    bool done() const { return state_.done; }
+    void observe() { model_.observe(state_, buf_.obs); }
+    int render_records_needed() const { return model_.render_records_needed(); }
+    bool render(double* dobj, int capacity_doubles) const {
+        return model_.render(state_, dobj, capacity_doubles);
+    }
+
+private:
+    ErDiscrimModel model_;
+    ErDiscrimState state_;
+    TaskBuffers buf_;
+};
+
+}  // namespace evo

@@ -1,82 +1,77 @@
 #include "erpredprey.h"
 
-#include "ir_model.h"
 #include "render.h"
 #include "sensors.h"
 
-namespace robotenv {
+namespace evo {
 
-ErPredprey::ErPredprey(int steps)
-    : robots_(2, Robot(Model::MarXbot)), steps_(steps) {
-    world_.add_arena(3000.0, 3000.0);
-    robots_[0].vmax = 400.0;
-    robots_[0].red = 1.0;
-    robots_[1].vmax = 500.0;
-    robots_[1].green = 1.0;
+ErPredpreyModel::ErPredpreyModel(int steps_)
+    : robots(kRobots, Robot(Model::MarXbot)), steps(steps_) {
+    arena.add_arena(3000.0, 3000.0);
+    robots[0].vmax = 400.0;
+    robots[0].red = 1.0;
+    robots[1].vmax = 500.0;
+    robots[1].green = 1.0;
 }
 
-void ErPredprey::reset() {
-    robots_[0].place(1000.0, 1500.0, 0.0);
-    robots_[1].place(2000.0, 1500.0, kPi);
-    t_ = 0;
-    done_ = false;
-    observe();
-    *buf_.done = 0;
+void ErPredpreyModel::reset(ErPredpreyState& s, float* obs) const {
+    s.robots[0].place(1000.0, 1500.0, 0.0);
+    s.robots[1].place(2000.0, 1500.0, kPi);
+    s.t = 0;
+    s.done = false;
+    observe(s, obs);
 }
 
 // As in the reference, done is cleared at each step and set only by a catch: the episode
 // loop, not the task, stops at the time limit.
-double ErPredprey::step() {
-    ++t_;
-    done_ = false;
+double ErPredpreyModel::step(ErPredpreyState& s, const float* act, float* obs) const {
+    ++s.t;
+    s.done = false;
     bool caught = false;
     for (int i = 0; i < kRobots; ++i) {
-        const float* a = buf_.act + kOutputs * i;
+        const float* a = act + kOutputs * i;
         double a0 = a[0], a1 = a[1];
-        if (options_.clip_actions) {
+        if (options.clip_actions) {
             a0 = clip(a0, kLow, kHigh);
             a1 = clip(a1, kLow, kHigh);
         }
-        const int hit = move_robot(world_, robots_, i, a0, a1);
+        const int hit = move_robot(arena, s.robots, i, a0, a1);
         if (hit > 0) caught = true;  // touched the other robot (wall hits just cancel the move)
     }
     double reward = 0.0;
     if (caught) {
-        done_ = true;
-        reward = 1.0 - static_cast<double>(t_) / steps_;
+        s.done = true;
+        reward = 1.0 - static_cast<double>(s.t) / steps;
     }
-    observe();
-    *buf_.done = done_ ? 1 : 0;
+    observe(s, obs);
     return reward;
 }
 
-void ErPredprey::observe() {
-    for (int i = 0; i < kRobots; ++i) observe_robot(i, buf_.obs + kInputs * i);
+void ErPredpreyModel::observe(const ErPredpreyState& s, float* obs) const {
+    for (int i = 0; i < kRobots; ++i) observe_robot(s, i, obs + kInputs * i);
 }
 
 // IR 8, camera 8, blob size 1, ground 5, time 1, bias 1.
-void ErPredprey::observe_robot(int i, float* out) const {
-    const Robot& me = robots_[i];
-    const Robot& other = robots_[1 - i];
+void ErPredpreyModel::observe_robot(const ErPredpreyState& s, int i, float* out) const {
+    const Robot& me = s.robots[i];
+    const Robot& other = s.robots[1 - i];
     double ir[8];
-    infrared(world_, robots_, i, ir, options_.ir_rows);
-    for (int s = 0; s < 8; ++s) out[s] = static_cast<float>(ir[s]);
+    infrared(arena, s.robots, i, ir, options.ir_rows);
+    for (int k = 0; k < 8; ++k) out[k] = static_cast<float>(ir[k]);
     camera_sectors(me, other, out + 8);
     out[16] = static_cast<float>(blob_size(me, other));
-    ground_gradient(world_, me, out + 17);
-    out[22] = static_cast<float>(static_cast<double>(t_) / steps_);
+    ground_gradient(arena, me, out + 17);
+    out[22] = static_cast<float>(static_cast<double>(s.t) / steps);
     out[23] = 1.0f;
 }
 
-int ErPredprey::render_records_needed() const {
-    return RecordWriter::needed(world_, kRobots);
-}
+int ErPredpreyModel::render_records_needed() const { return records_needed(arena, kRobots); }
 
-bool ErPredprey::render(double* dobj, int capacity_doubles) const {
-    RecordWriter w(dobj, capacity_doubles, 0.12);  // 0.12 px per mm
-    w.world(world_);
-    for (const Robot& r : robots_) w.robot(r);
+bool ErPredpreyModel::render(const ErPredpreyState& s, double* dobj, int capacity_doubles) const {
+    RecordWriter w(dobj, capacity_doubles);
+    draw_scene(w, arena, kPixelsPerMm);
+    for (const Robot& r : s.robots) draw_robot(w, r, kPixelsPerMm);
     return w.finish();
 }
 
-}  // namespace robotenv
+}  // namespace evo

@@ -1,15 +1,20 @@
 // ErPredprey: two MarXbots in a 3000 x 3000 mm arena; robot 0 (predator, 400 mm/s)
 // earns 1 - t/steps when it touches robot 1 (prey, 500 mm/s) at step t.
+//
+// ErPredpreyModel is the description (arena, the two robots' models, episode length,
+// options), read-only while episodes run; ErPredpreyState is one episode (poses, time,
+// done); ErPredprey pairs one of each with the caller's buffers.
 #pragma once
 #include <cstdint>
 #include <vector>
 
 #include "ir_model.h"
 #include "robot.h"
+#include "scene.h"
 #include "task_buffers.h"
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 // What an experiment may change ([TASK] options; the defaults are the reference's task).
 struct ErPredpreyOptions {
@@ -17,40 +22,72 @@ struct ErPredpreyOptions {
     bool clip_actions = false;          // clip the wheel commands to [low, high]
 };
 
-class ErPredprey {
-public:
+struct ErPredpreyState {
+    std::vector<Robot> robots;  // predator, prey
+    int t = 0;
+    bool done = false;
+};
+
+struct ErPredpreyModel {
     static constexpr int kInputs = 24, kOutputs = 2, kRobots = 2;
     static constexpr double kLow = -1.0, kHigh = 1.0;
+    static constexpr double kPixelsPerMm = 0.12;
 
-    explicit ErPredprey(int steps = 1000);
-    ErPredpreyOptions& options() { return options_; }
+    World arena;
+    std::vector<Robot> robots;  // their models, speeds and colours
+    int steps;                  // episode length: the time input and the reward use it
+    ErPredpreyOptions options;
+
+    explicit ErPredpreyModel(int steps = 1000);
+    ErPredpreyState new_state() const { return ErPredpreyState{robots, 0, false}; }
+
+    void reset(ErPredpreyState& s, float* obs) const;
+    // reads act[0..3] (two per robot), moves predator then prey, writes obs
+    double step(ErPredpreyState& s, const float* act, float* obs) const;
+    void observe(const ErPredpreyState& s, float* obs) const;
+    int render_records_needed() const;
+    bool render(const ErPredpreyState& s, double* dobj, int capacity_doubles) const;
+
+private:
+    void observe_robot(const ErPredpreyState& s, int i, float* out) const;
+};
+
+class ErPredprey {
+public:
+    static constexpr int kInputs = ErPredpreyModel::kInputs,
+                         kOutputs = ErPredpreyModel::kOutputs, kRobots = ErPredpreyModel::kRobots;
+
+    explicit ErPredprey(int steps = 1000) : model_(steps), state_(model_.new_state()) {}
+    ErPredpreyModel& model() { return model_; }
+    ErPredpreyOptions& options() { return model_.options; }
+    ErPredpreyState& state() { return state_; }
     void seed(uint64_t) {}  // the task has no randomness: reset is deterministic
     TaskBuffers& buffers() { return buf_; }
 
-    int steps() const { return steps_; }
-    void set_steps(int n) { steps_ = n; }
+    int steps() const { return model_.steps; }
+    void set_steps(int n) { model_.steps = n; }
 
-    void reset();
-    double step();
-    bool done() const { return done_; }
-    int time() const { return t_; }
-    int render_records_needed() const;
-    bool render(double* dobj, int capacity_doubles) const;
-
-    std::vector<Robot>& robots() { return robots_; }
-    const World& world() const { return world_; }
-    void observe();  // public so tests can place the robots by hand and look
+    void reset() {
+        model_.reset(state_, buf_.obs);
+        *buf_.done = 0;
+    }
+    double step() {
+        const double reward = model_.step(state_, buf_.act, buf_.obs);
+        *buf_.done = state_.done ? 1 : 0;
+        return reward;
+    }
+    bool done() const { return state_.done; }
+    int time() const { return state_.t; }
+    void observe() { model_.observe(state_, buf_.obs); }
+    int render_records_needed() const { return model_.render_records_needed(); }
+    bool render(double* dobj, int capacity_doubles) const {
+        return model_.render(state_, dobj, capacity_doubles);
+    }
 
 private:
-    void observe_robot(int i, float* out) const;
-
-    World world_;
-    std::vector<Robot> robots_;
+    ErPredpreyModel model_;
+    ErPredpreyState state_;
     TaskBuffers buf_;
-    ErPredpreyOptions options_;
-    int steps_;
-    int t_ = 0;
-    bool done_ = false;
 };
 
-}  // namespace robotenv
+}  // namespace evo

@@ -2,7 +2,7 @@
 // on real robots (see doc/infrared.md). Generated file: re-run the script, do not edit.
 #pragma once
 
-namespace robotenv {
+namespace evo {
 
 struct IrClassConstants {
     double gain, range, dist_p, dist_q, aperture, angle_m, angle_n, mount;
@@ -51,4 +51,4 @@ inline constexpr IrRobotConstants kIr_marxbot = {
     {4, 2, 50},
 };
 
-}  // namespace robotenv
+}  // namespace evo

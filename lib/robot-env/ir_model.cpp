@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace robotenv {
+namespace evo {
 
 const IrRobotConstants& ir_constants(Model m) {
     return m == Model::MarXbot ? kIr_marxbot : kIr_khepera;
@@ -142,13 +142,13 @@ void add_seen(const Robot& me, const IrRobotConstants& c, IrClass cls, double ob
 }
 }  // namespace
 
-void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8],
+void infrared(const Scene& scene, const std::vector<Robot>& robots, int index, double out[8],
               IrRows rows) {
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;
     const double* reach = derived(c).reach;
-    for (const Object& o : world.objects) {
+    scene.for_each([&](int, const Object& o) {
         double dx, dy, dist, radius = 0.0;
         IrClass cls;
         if (o.shape == Shape::Wall) {
@@ -156,7 +156,7 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
             const double m = (reach[kIrWall] + me.radius) * (1.0 + 1e-9) + 1e-9;
             if (me.x < std::min(o.x, o.x2) - m || me.x > std::max(o.x, o.x2) + m ||
                 me.y < std::min(o.y, o.y2) - m || me.y > std::max(o.y, o.y2) + m)
-                continue;
+                return;
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
             dx = p.x - me.x;
             dy = p.y - me.y;
@@ -167,14 +167,14 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
             radius = o.radius;
             cls = o.shape == Shape::Cylinder ? kIrCylinder : kIrSmallCylinder;
         } else {
-            continue;  // light bulbs are not seen by the proximity sensors
+            return;  // light bulbs are not seen by the proximity sensors
         }
         dist = std::sqrt(dx * dx + dy * dy);
         const double gap = ir_table_gap(c, cls == kIrWall ? IrSource::Wall : IrSource::Cylinder,
                                         dist - me.radius - radius, rows);
-        if (gap >= reach[cls]) continue;  // skip the bearing for far objects
+        if (gap >= reach[cls]) return;  // skip the bearing for far objects
         add_seen(me, c, cls, radius, gap, dx, dy, dist, out);
-    }
+    });
     for (size_t j = 0; j < robots.size(); ++j) {
         if (static_cast<int>(j) == index) continue;
         const Robot& o = robots[j];
@@ -187,4 +187,4 @@ void infrared(const World& world, const std::vector<Robot>& robots, int index, d
     for (int s = 0; s < 8; ++s) out[s] = std::min(out[s], 1.0);
 }
 
-}  // namespace robotenv
+}  // namespace evo

@@ -5,9 +5,10 @@
 
 #include "ir_constants.h"
 #include "robot.h"
+#include "scene.h"
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 enum IrClass { kIrWall = 0, kIrCylinder = 1, kIrSmallCylinder = 2 };
 
@@ -37,9 +38,9 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
 // from the body, under the reading `rows`; +infinity when that reading senses nothing.
 double ir_table_gap(const IrRobotConstants& c, IrSource source, double gap, IrRows rows);
 
-// Activations of robot `index`'s sensors: every wall, cylinder and other robot (seen as
+// Activations of robot `index`'s sensors: every wall, cylinder of the scene and other robot (seen as
 // a large cylinder) summed, each sensor capped at 1.
-void infrared(const World& world, const std::vector<Robot>& robots, int index, double out[8],
+void infrared(const Scene& scene, const std::vector<Robot>& robots, int index, double out[8],
               IrRows rows = IrRows::Original);
 
-}  // namespace robotenv
+}  // namespace evo

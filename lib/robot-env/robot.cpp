@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace robotenv {
+namespace evo {
 
 namespace {
 const RobotModel kModels[3] = {
@@ -116,27 +116,25 @@ inline bool far_from_box(double x, double y, const Object& o, double margin) {
 }
 }  // namespace
 
-int collision(const World& world, const std::vector<Robot>& robots, int index) {
+int collision(const Scene& scene, const std::vector<Robot>& robots, int index) {
     const Robot& me = robots[index];
     int hit = 0;
-    const int nobj = static_cast<int>(world.objects.size());
-    for (int i = 0; i < nobj; ++i) {
-        const Object& o = world.objects[i];
+    scene.for_each([&](int i, const Object& o) {
         if (o.shape == Shape::Wall ? far_from_box(me.x, me.y, o, me.radius)
                                     : far_from_box(me.x, me.y, o, me.radius + o.radius))
-            continue;  // too far to touch
+            return;  // too far to touch
         double dist;
         if (o.shape == Shape::Wall) {
             const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
             dist = std::sqrt((me.x - p.x) * (me.x - p.x) + (me.y - p.y) * (me.y - p.y)) - me.radius;
         } else if (o.shape == Shape::Light) {
-            continue;  // bulbs hang above the arena
+            return;  // bulbs hang above the arena
         } else {
             dist = std::sqrt((me.x - o.x) * (me.x - o.x) + (me.y - o.y) * (me.y - o.y)) -
                    (me.radius + o.radius);
         }
         if (dist <= 0.0) hit = -(i + 1);
-    }
+    });
     const int nrob = static_cast<int>(robots.size());
     for (int j = 0; j < nrob; ++j) {
         if (j == index) continue;
@@ -148,13 +146,13 @@ int collision(const World& world, const std::vector<Robot>& robots, int index) {
     return hit;
 }
 
-int move_robot(const World& world, std::vector<Robot>& robots, int index, double a0, double a1) {
+int move_robot(const Scene& scene, std::vector<Robot>& robots, int index, double a0, double a1) {
     Robot& r = robots[index];
     const Robot before = r;
     arc_move(r, wheel_steps(r, a0, a1));
-    const int hit = collision(world, robots, index);
+    const int hit = collision(scene, robots, index);
     if (hit != 0) r = before;
     return hit;
 }
 
-}  // namespace robotenv
+}  // namespace evo

@@ -3,9 +3,10 @@
 #pragma once
 #include <vector>
 
+#include "scene.h"
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 constexpr double kControlStep = 0.1;  // s
 constexpr double kPi = 3.14159265358979323846;
@@ -49,13 +50,13 @@ void arc_move(Robot& r, WheelSteps w);
 double wrap_angle_2pi(double a);   // to [0, 2pi)
 double wrap_angle_pi(double a);    // to [-pi, pi)
 
-// What robot `index` overlaps: 0 nothing, -(object index + 1) a wall/cylinder, or
+// What robot `index` overlaps: 0 nothing, -(scene object index + 1) a wall/cylinder, or
 // (other robot index + 1). The last overlapping item in the scan order (objects, then
 // robots) is reported.
-int collision(const World& world, const std::vector<Robot>& robots, int index);
+int collision(const Scene& scene, const std::vector<Robot>& robots, int index);
 
 // Applies the commands to robot `index`; if the new pose overlaps anything the robot
 // goes back to its old pose. Returns the collision code.
-int move_robot(const World& world, std::vector<Robot>& robots, int index, double a0, double a1);
+int move_robot(const Scene& scene, std::vector<Robot>& robots, int index, double a0, double a1);
 
-}  // namespace robotenv
+}  // namespace evo

@@ -1,29 +1,22 @@
-# Declarations of the C++ robot simulator and the helpers both task modules share:
-# buffer checks and `RobotWorld`, a small world for tests and experiments.
-# Included (not cimported) by ErDiscrim.pyx and ErPredprey.pyx.
-from libc.math cimport cos, sin
-from libc.stdint cimport uint64_t
-from libcpp cimport bool as cbool
-from libcpp.vector cimport vector
-cimport numpy as cnp
-import numpy as np
+# Declarations of the C++ robot simulator, the infrared functions of the module and
+# `RobotWorld`, a small world for tests and experiments (evocore.pyx includes this file;
+# ErDiscrim and ErPredprey re-export them).
 
-cnp.import_array()
-
-cdef extern from "world.h" namespace "robotenv":
+cdef extern from "world.h" namespace "evo":
     cdef enum class Shape(int):
         Wall, Cylinder, SmallCylinder, Light
     cdef cppclass Object:
         Shape shape
         double x, y, x2, y2, radius
     cdef cppclass World:
+        World()
         double width, height
         vector[Object] objects
         int add_wall(double, double, double, double)
         int add_cylinder(double, double, double, cbool)
         void add_arena(double, double)
 
-cdef extern from "robot.h" namespace "robotenv":
+cdef extern from "robot.h" namespace "evo":
     cdef enum class Model(int):
         Khepera, EPuck, MarXbot
     cdef cppclass Robot:
@@ -33,10 +26,15 @@ cdef extern from "robot.h" namespace "robotenv":
         double radius, axle, vmax, x, y, theta
         int motor_mode
         void place(double, double, double)
+    cdef cppclass RobotModel:
+        const char* name
+        double radius, axle, vmax
+    const RobotModel& robot_model(Model)
+    # These take a Scene in C++, which a World converts to (a world with nothing placed).
     int move_robot(const World&, vector[Robot]&, int, double, double)
     int collision(const World&, const vector[Robot]&, int)
 
-cdef extern from "ir_model.h" namespace "robotenv":
+cdef extern from "ir_model.h" namespace "evo":
     cdef cppclass IrRobotConstants:
         pass
     cdef enum IrClass:
@@ -48,24 +46,15 @@ cdef extern from "ir_model.h" namespace "robotenv":
     const IrRobotConstants& ir_constants(Model)
     void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double, double*)
     double ir_table_gap(const IrRobotConstants&, IrSource, double, IrRows)
-    void infrared(const World&, const vector[Robot]&, int, double*, IrRows)
+    void infrared(const World&, const vector[Robot]&, int, double*, IrRows)  # a Scene in C++
 
-cdef extern from "sensors.h" namespace "robotenv":
+cdef extern from "sensors.h" namespace "evo":
     void ground_gradient(const World&, const Robot&, float*)
     void camera_sectors(const Robot&, const Robot&, float*)
     double blob_size(const Robot&, const Robot&)
-    void laser(const World&, const vector[Robot]&, int, int, float*)
-
-cdef extern from "task_buffers.h" namespace "robotenv":
-    cdef cppclass TaskBuffers:
-        float* obs
-        const float* act
-        int* done
-        cbool ready()
-
+    void laser(const World&, const vector[Robot]&, int, int, float*)  # a Scene in C++
 
 _MODELS = {"khepera": Model.Khepera, "epuck": Model.EPuck, "marxbot": Model.MarXbot}
-_RADIUS = {"khepera": 27.5, "epuck": 35.0, "marxbot": 85.0}
 _IR_CLASSES = {"wall": 0, "cylinder": 1, "scylinder": 2}
 # what each kind of object is to the model (class) and to the reading rule (source)
 _IR_SOURCES = {"wall": (0, IrSource.Wall), "cylinder": (1, IrSource.Cylinder),
@@ -92,25 +81,6 @@ cdef Model _model(name) except *:
         raise ValueError(f"unknown robot model {name!r}; expected one of {sorted(_MODELS)}") from None
 
 
-cdef void* _checked_data(arr, dtype, Py_ssize_t length, what, cbool at_least=False) except NULL:
-    """Pointer to a writable, C-contiguous NumPy array of the given dtype and length."""
-    if not isinstance(arr, np.ndarray):
-        raise TypeError(f"{what}: expected a numpy.ndarray of {np.dtype(dtype).name}, got {type(arr).__name__}")
-    if arr.dtype != np.dtype(dtype):
-        raise TypeError(f"{what}: expected dtype {np.dtype(dtype).name}, got {arr.dtype}")
-    if not arr.flags.c_contiguous:
-        raise ValueError(f"{what}: the array must be C-contiguous (use numpy.ascontiguousarray)")
-    if not arr.flags.writeable:
-        raise ValueError(f"{what}: the array must be writable")
-    if at_least and arr.size < length:
-        raise ValueError(f"{what}: expected at least {length} elements, got {arr.size}")
-    if not at_least and arr.size != length:
-        raise ValueError(f"{what}: expected {length} elements, got {arr.size}")
-    if arr.size == 0:
-        raise ValueError(f"{what}: empty array")
-    return cnp.PyArray_DATA(arr)
-
-
 def ir_response(model, objclass, double gap, double bearing, double obj_radius=0.0):
     """The 8 infrared activations (uncapped) of a `model` robot ("khepera", "epuck",
     "marxbot") for one object of class "wall", "cylinder" or "scylinder" whose nearest
@@ -119,7 +89,7 @@ def ir_response(model, objclass, double gap, double bearing, double obj_radius=0
     if objclass not in _IR_CLASSES:
         raise ValueError(f"unknown object class {objclass!r}; expected one of {sorted(_IR_CLASSES)}")
     cdef Model m = _model(model)
-    cdef double r = _RADIUS[model]
+    cdef double r = robot_model(m).radius
     out = np.zeros(8)
     cdef double[::1] o = out
     add_ir_response(ir_constants(m), r, <IrClass><int>_IR_CLASSES[objclass], obj_radius, gap,
@@ -138,12 +108,12 @@ def ir_reading(model, source, double gap, double bearing, obj_radius=None, rows=
     cdef Model m = _model(model)
     cls, src = _IR_SOURCES[source]
     if obj_radius is None:
-        obj_radius = _RADIUS[model] if source == "robot" else 0.0
+        obj_radius = robot_model(m).radius if source == "robot" else 0.0
     cdef double g = ir_table_gap(ir_constants(m), src, gap, _ir_rows(rows))
     out = np.zeros(8)
     cdef double[::1] o = out
     if g != np.inf:
-        add_ir_response(ir_constants(m), _RADIUS[model], <IrClass><int>cls, obj_radius, g,
+        add_ir_response(ir_constants(m), robot_model(m).radius, <IrClass><int>cls, obj_radius, g,
                         cos(bearing), sin(bearing), &o[0])
     return out
 

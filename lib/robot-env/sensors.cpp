@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace robotenv {
+namespace evo {
 
 void ground_gradient(const World& world, const Robot& r, float out[5]) {
     const double offsets[4] = {-0.0872, 0.0872, kPi - 0.0872, kPi + 0.0872};
@@ -37,7 +37,7 @@ double blob_size(const Robot& r, const Robot& target) {
     return 2.0 * (kPi / 2.0 - std::atan(d / r.radius));
 }
 
-void laser(const World& world, const std::vector<Robot>& robots, int index, int n, float* out) {
+void laser(const Scene& scene, const std::vector<Robot>& robots, int index, int n, float* out) {
     const Robot& me = robots[index];
     const double width = 2.0 * kPi / n, reach = 100.0;
     std::vector<double> nearest(n, reach);
@@ -48,11 +48,11 @@ void laser(const World& world, const std::vector<Robot>& robots, int index, int 
         s = std::min(std::max(s, 0), n - 1);
         nearest[s] = std::min(nearest[s], std::max(gap, 0.0));
     };
-    for (const Object& o : world.objects) {
-        if (o.shape != Shape::Wall) continue;
+    scene.for_each([&](int, const Object& o) {
+        if (o.shape != Shape::Wall) return;
         const Point p = closest_point_on_segment(me.x, me.y, o.x, o.y, o.x2, o.y2);
         consider(p.x - me.x, p.y - me.y, std::hypot(p.x - me.x, p.y - me.y) - me.radius);
-    }
+    });
     for (size_t j = 0; j < robots.size(); ++j) {
         if (static_cast<int>(j) == index) continue;
         const Robot& o = robots[j];
@@ -65,4 +65,4 @@ void laser(const World& world, const std::vector<Robot>& robots, int index, int 
     }
 }
 
-}  // namespace robotenv
+}  // namespace evo

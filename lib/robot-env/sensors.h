@@ -4,9 +4,10 @@
 #include <vector>
 
 #include "robot.h"
+#include "scene.h"
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 // Floor white at the arena's centre, darker outwards. Four sensors at 0.9 radius, at
 // headings theta -/+ 0.0872 (front pair) and theta + pi -/+ 0.0872 (rear pair); each
@@ -24,6 +25,6 @@ double blob_size(const Robot& r, const Robot& target);
 
 // n <= 8 sectors of 2 pi / n starting at -pi (relative to the heading); each reports the
 // nearest wall or robot whose gap is under 100 mm as ((100 - gap) / 100)^3, else 0.
-void laser(const World& world, const std::vector<Robot>& robots, int index, int n, float* out);
+void laser(const Scene& scene, const std::vector<Robot>& robots, int index, int n, float* out);
 
-}  // namespace robotenv
+}  // namespace evo

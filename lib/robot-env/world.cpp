@@ -1,6 +1,6 @@
 #include "world.h"
 
-namespace robotenv {
+namespace evo {
 
 int World::add_wall(double x, double y, double x2, double y2) {
     objects.push_back({Shape::Wall, x, y, x2, y2, 0.0, 0.5, 0.5, 0.5});
@@ -37,4 +37,4 @@ Point closest_point_on_segment(double px, double py, double ax, double ay, doubl
     return {ax + t * dx, ay + t * dy};
 }
 
-}  // namespace robotenv
+}  // namespace evo

@@ -4,7 +4,7 @@
 #pragma once
 #include <vector>
 
-namespace robotenv {
+namespace evo {
 
 enum class Shape { Wall = 0, Cylinder = 1, SmallCylinder = 2, Light = 3 };
 
@@ -34,4 +34,4 @@ struct Point {
 // Closest point of segment a-b to p (any orientation; a degenerate segment gives a).
 Point closest_point_on_segment(double px, double py, double ax, double ay, double bx, double by);
 
-}  // namespace robotenv
+}  // namespace evo

@@ -1,8 +1,9 @@
-# Cython declarations of the network library, for `net.pyx` and for other modules:
-#     from net cimport PyEvonet, Evonet
+# Cython declarations of the compiled core's network class:
+#     from evocore cimport PyEvonet, Evonet
 #     (<PyEvonet>policy_net).cnet.updateNet()
-# A module calling Evonet methods directly must also compile lib/evonet/evonet.cpp
-# (the C++ symbols live in each extension module).
+# The C++ code lives in the evocore extension alone, with hidden symbols: code that calls
+# Evonet's C++ methods belongs in the core (a .pxi included by evocore.pyx), since another
+# module would have to compile evonet.cpp again and hold a second copy of the class.
 from libc.stdint cimport uint64_t
 from libcpp.string cimport string
 

@@ -1,0 +1,27 @@
+# distutils: language = c++
+"""evocore: the compiled core of evorobotpy in one extension module.
+
+It holds the one copy of every C++ class in the process (the network, the three Er
+tasks, the robot simulator) and their wrappers. Use it through the reference modules,
+which re-export it under the guide's names: `net` (PyEvonet), `ErDpole`, `ErDiscrim`,
+`ErPredprey` (PyErProblem each).
+"""
+import warnings
+
+import numpy as np
+cimport numpy as cnp
+from libc.math cimport cos, sin
+from libc.stdint cimport int32_t, uint64_t
+from libcpp cimport bool as cbool
+from libcpp.vector cimport vector
+
+from taskbuffers cimport checked_buffer
+
+cnp.import_array()
+
+include "evonet_wrapper.pxi"
+include "task_wrapper.pxi"
+include "dpole_wrapper.pxi"
+include "robotenv_decl.pxi"
+include "erdiscrim_wrapper.pxi"
+include "erpredprey_wrapper.pxi"

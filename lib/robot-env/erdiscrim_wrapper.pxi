@@ -1,0 +1,150 @@
+# ErDiscrimProblem, the ErDiscrim task class of the compiled core (evocore.pyx includes
+# this file; the module ErDiscrim re-exports it as PyErProblem, with DISCRIM_OPTIONS as
+# TASK_OPTIONS). The task follows the reference API (reset, step returning the reward,
+# render, seed, copyObs/copyAct/copyDone/copyDobj, ninputs, noutputs, low, high);
+# run_episode runs a whole episode in C++ with an evonet network. See doc/infrared.md.
+
+cdef extern from "erdiscrim.h" namespace "evo":
+    cdef cppclass ErDiscrimOptions:
+        double ir_noise
+        IrRows ir_rows
+        cbool clip_observations
+        cbool clip_actions
+    cdef cppclass ErDiscrimModel:
+        double observation_low()
+        double observation_high()
+    cdef cppclass ErDiscrimState:
+        vector[Robot] robots
+        Object cylinder
+    cdef cppclass ErDiscrim:
+        ErDiscrim()
+        ErDiscrimModel& model()
+        ErDiscrimOptions& options()
+        ErDiscrimState& state()
+        void seed(uint64_t)
+        TaskBuffers& buffers()
+        void reset()
+        double step()
+        cbool done()
+        int render_records_needed()
+        cbool render(double*, int)
+        void observe()
+
+cdef extern from "erdiscrim.h":
+    int kDiscrimInputs "evo::ErDiscrim::kInputs"
+    int kDiscrimOutputs "evo::ErDiscrim::kOutputs"
+    int kDiscrimRobots "evo::ErDiscrim::kRobots"
+
+
+# The [TASK] options of an experiment (name: type, default, meaning); each is an
+# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
+DISCRIM_OPTIONS = {
+    "ir_noise": (float, 0.03, "standard deviation of the Gaussian noise added to each infrared reading"),
+    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
+    "clip_observations": (bool, False, "clip the noisy infrared readings to [0, 1]"),
+    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+}
+
+
+cdef class ErDiscrimProblem(_ErProblemBase):
+    """One independent ErDiscrim task (its own description, episode state and random
+    numbers; seed 0 until seed() is called). Its TASK_OPTIONS are attributes."""
+    cdef ErDiscrim task
+
+    @property
+    def ir_noise(self):
+        return self.task.options().ir_noise
+
+    @ir_noise.setter
+    def ir_noise(self, double value):
+        if not value >= 0.0 or value == float("inf"):
+            raise ValueError(f"ir_noise must be a finite number >= 0, got {value!r}")
+        self.task.options().ir_noise = value
+
+    @property
+    def ir_rows(self):
+        return _ir_rows_name(self.task.options().ir_rows)
+
+    @ir_rows.setter
+    def ir_rows(self, value):
+        self.task.options().ir_rows = _ir_rows(value)
+
+    @property
+    def clip_observations(self):
+        return self.task.options().clip_observations
+
+    @clip_observations.setter
+    def clip_observations(self, cbool value):
+        self.task.options().clip_observations = value
+
+    def observation_bounds(self):
+        """(low, high) that every observation keeps with the current options."""
+        return self.task.model().observation_low(), self.task.model().observation_high()
+
+    @property
+    def clip_actions(self):
+        return self.task.options().clip_actions
+
+    @clip_actions.setter
+    def clip_actions(self, cbool value):
+        self.task.options().clip_actions = value
+
+    def __cinit__(self):
+        self._buf = &self.task.buffers()
+        self._ninputs, self._noutputs, self._nrobots = kDiscrimInputs, kDiscrimOutputs, kDiscrimRobots
+        self._records = self.task.render_records_needed()
+
+    cdef int _done_flag(self):
+        return self.task.done()
+
+    def seed(self, s):
+        self.task.seed(self._seed_value(s))
+
+    def reset(self):
+        """New cylinder and robot positions; writes the first observation."""
+        self._require_buffers()
+        self.task.reset()
+
+    def step(self):
+        """Reads the actions, moves the robot, writes observation and done; returns the reward."""
+        self._require_buffers()
+        return self.task.step()
+
+    def run_episode(self, netobj, int maxsteps):
+        """A whole episode in C++, without the GIL: reset, resetNet, then up to maxsteps
+        of updateNet and step until done. The same numbers as the per-step Python loop,
+        to the last bit. Returns (total_reward, steps)."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        keep_alive = self._kept_alive(pn)
+        cdef EpisodeResult r
+        with nogil:
+            r = run_episode[ErDiscrim](pn.cnet[0], self.task, maxsteps)
+        del keep_alive
+        return r.total_reward, r.steps
+
+    def render(self):
+        """Fills the display buffer (1 px per mm)."""
+        self._require_dobj()
+        self.task.render(self._dobj_ptr, self._dobj_len)
+
+    def pose(self):
+        """(x, y, theta) of the robot."""
+        cdef Robot* r = &self.task.state().robots[0]
+        return (r.x, r.y, r.theta)
+
+    def cylinder(self):
+        """(x, y, radius) of the cylinder."""
+        cdef Object* o = &self.task.state().cylinder
+        return (o.x, o.y, o.radius)
+
+    def set_pose(self, double x, double y, double theta):
+        """Place the robot by hand (for tests) and rewrite the observation."""
+        self._require_buffers()
+        self.task.state().robots[0].place(x, y, theta)
+        self.task.observe()
+
+    def set_cylinder(self, double x, double y):
+        """Move the cylinder by hand (for tests)."""
+        cdef Object* o = &self.task.state().cylinder
+        o.x, o.y = x, y

@@ -1,0 +1,146 @@
+# ErPredpreyProblem, the ErPredprey task class of the compiled core (evocore.pyx includes
+# this file; the module ErPredprey re-exports it as PyErProblem, with PREDPREY_OPTIONS as
+# TASK_OPTIONS). `PyErProblem(maxsteps=1000)` follows the reference task API; the episode
+# length is the `maxsteps` attribute (set it from the experiment's [POLICY] maxsteps).
+
+cdef extern from "erpredprey.h" namespace "evo":
+    cdef cppclass ErPredpreyOptions:
+        IrRows ir_rows
+        cbool clip_actions
+    cdef cppclass ErPredpreyState:
+        vector[Robot] robots
+    cdef cppclass ErPredprey:
+        ErPredprey(int)
+        ErPredpreyOptions& options()
+        ErPredpreyState& state()
+        void seed(uint64_t)
+        TaskBuffers& buffers()
+        int steps()
+        void set_steps(int)
+        void reset()
+        double step()
+        cbool done()
+        int time()
+        int render_records_needed()
+        cbool render(double*, int)
+        void observe()
+
+cdef extern from "erpredprey.h":
+    int kPredpreyInputs "evo::ErPredprey::kInputs"
+    int kPredpreyOutputs "evo::ErPredprey::kOutputs"
+    int kPredpreyRobots "evo::ErPredprey::kRobots"
+
+
+# The [TASK] options of an experiment (name: type, default, meaning); each is an
+# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
+PREDPREY_OPTIONS = {
+    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
+    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+}
+
+
+cdef class ErPredpreyProblem(_ErProblemBase):
+    """One independent predator-prey task. Its reset is deterministic (no randomness).
+    Its TASK_OPTIONS are attributes."""
+    cdef ErPredprey* task
+
+    @property
+    def ir_rows(self):
+        return _ir_rows_name(self.task.options().ir_rows)
+
+    @ir_rows.setter
+    def ir_rows(self, value):
+        self.task.options().ir_rows = _ir_rows(value)
+
+    @property
+    def clip_actions(self):
+        return self.task.options().clip_actions
+
+    @clip_actions.setter
+    def clip_actions(self, cbool value):
+        self.task.options().clip_actions = value
+
+    def __cinit__(self, maxsteps=1000):
+        self.task = new ErPredprey(1000)
+        self._buf = &self.task.buffers()
+        self._ninputs, self._noutputs, self._nrobots = kPredpreyInputs, kPredpreyOutputs, kPredpreyRobots
+        self._records = self.task.render_records_needed()
+
+    def __init__(self, maxsteps=1000):
+        self.maxsteps = maxsteps
+
+    def __dealloc__(self):
+        del self.task
+
+    @property
+    def maxsteps(self):
+        """Episode length in steps (the time input and the reward are relative to it)."""
+        return self.task.steps()
+
+    @maxsteps.setter
+    def maxsteps(self, value):
+        if int(value) != value or value < 1:
+            raise ValueError(f"maxsteps must be a positive integer, got {value!r}")
+        self.task.set_steps(int(value))
+
+    @property
+    def steps(self):
+        """Same as maxsteps (the reference's name)."""
+        return self.task.steps()
+
+    @steps.setter
+    def steps(self, value):
+        self.maxsteps = value
+
+    cdef int _done_flag(self):
+        return self.task.done()
+
+    def seed(self, s):
+        """Accepted for API compatibility; the task uses no random numbers."""
+        self.task.seed(self._seed_value(s))
+
+    def reset(self):
+        self._require_buffers()
+        self.task.reset()
+
+    def step(self):
+        """Moves predator then prey; returns 1 - t/maxsteps on a catch, else 0. Done is
+        set by a catch only: the caller stops the episode at maxsteps."""
+        self._require_buffers()
+        return self.task.step()
+
+    def run_episode(self, netobj, int maxsteps):
+        """A whole episode in C++, without the GIL: reset, resetNet, then up to maxsteps
+        of updateNet and step until done. The same numbers as the per-step Python loop,
+        to the last bit. Returns (total_reward, steps)."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        keep_alive = self._kept_alive(pn)
+        cdef EpisodeResult r
+        with nogil:
+            r = run_episode[ErPredprey](pn.cnet[0], self.task[0], maxsteps)
+        del keep_alive
+        return r.total_reward, r.steps
+
+    def render(self):
+        """Fills the display buffer (0.12 px per mm)."""
+        self._require_dobj()
+        self.task.render(self._dobj_ptr, self._dobj_len)
+
+    @property
+    def time(self):
+        return self.task.time()
+
+    def pose(self, int i):
+        if i not in (0, 1):
+            raise IndexError(f"robot index must be 0 or 1, got {i}")
+        cdef Robot* r = &self.task.state().robots[i]
+        return (r.x, r.y, r.theta)
+
+    def set_pose(self, int i, double x, double y, double theta):
+        """Place robot i by hand (for tests) and rewrite the observation."""
+        if i not in (0, 1):
+            raise IndexError(f"robot index must be 0 or 1, got {i}")
+        self._require_buffers()
+        self.task.state().robots[i].place(x, y, theta)
+        self.task.observe()
