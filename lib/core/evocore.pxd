@@ -8,7 +8,15 @@ from libc.stdint cimport uint64_t
 from libcpp.string cimport string
 
 cdef extern from "evonet.h" namespace "evo":
+    # a plain struct to Cython, so it converts to and from a dict of its fields
+    ctypedef struct EvonetDef:
+        int nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2, bias
+        int netType, actFunct, outType, wInit, clip, normalize, randAct
+        double randActR, wrange
+        int nbins
+        double low, high
     cdef cppclass Evonet:
+        Evonet(const EvonetDef& definition) except +
         Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
                int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
                int wInit, int clip, int normalize, int randAct, double randActR,
@@ -43,3 +51,4 @@ cdef class PyEvonet:
     # the registered NumPy arrays, kept alive while C++ points into them
     cdef object _genotype, _input, _output, _neuronact, _normalization
     cdef bint _ready      # genotype, input and output registered: updateNet may run
+    cdef dict _definition

@@ -7,6 +7,7 @@ which re-export it under the guide's names: `net` (PyEvonet), `ErDpole`, `ErDisc
 `ErPredprey` (PyErProblem each).
 """
 import warnings
+from types import MappingProxyType
 
 import numpy as np
 cimport numpy as cnp

@@ -69,10 +69,22 @@ bool chooseAvx2() {
 }  // namespace
 
 Evonet::Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
-               int nlayers, int /*nhiddens2: ignored, as in the original*/, int bias,
-               int netType, int actFunct, int outType, int wInit, int clip, int normalize,
-               int randAct, double randActR, double wrange, int nbins, double low,
-               double high) {
+               int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
+               int wInit, int clip, int normalize, int randAct, double randActR, double wrange,
+               int nbins, double low, double high)
+    : Evonet(EvonetDef{nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2,
+                       bias, netType, actFunct, outType, wInit, clip, normalize, randAct, randActR,
+                       wrange, nbins, low, high}) {}
+
+// nhiddens2 is ignored, as in the original.
+Evonet::Evonet(const EvonetDef& def) {
+    const int nnetworks = def.nnetworks, heterogeneous = def.heterogeneous, ninputs = def.ninputs,
+              nhiddens = def.nhiddens, noutputs = def.noutputs, bias = def.bias,
+              netType = def.netType, actFunct = def.actFunct, outType = def.outType,
+              wInit = def.wInit, clip = def.clip, normalize = def.normalize,
+              randAct = def.randAct, nbins = def.nbins;
+    int nlayers = def.nlayers;
+    const double randActR = def.randActR, wrange = def.wrange, low = def.low, high = def.high;
     if (nnetworks < 1) throw std::invalid_argument("nnetworks must be >= 1");
     if (ninputs < 1) throw std::invalid_argument("ninputs must be >= 1");
     if (noutputs < 1) throw std::invalid_argument("noutputs must be >= 1");

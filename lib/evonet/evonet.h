@@ -9,8 +9,37 @@
 
 namespace evo {
 
+// A network described by named fields, in the manner of Box2D's definitions: set the
+// fields that differ from the defaults, then construct Evonet(def). The fields are the
+// reference constructor's 20 arguments; the defaults are those of an experiment's
+// [POLICY] section (a feed-forward tanh network of 50 hidden units, no biases), except
+// ninputs and noutputs, which have none and must be set (>= 1).
+struct EvonetDef {
+    int nnetworks = 1;       // networks updated together (one per robot)
+    int heterogeneous = 0;   // 1: every network has its own parameters
+    int ninputs = 0;         // per network
+    int nhiddens = 50;       // per network, all hidden layers together
+    int noutputs = 0;        // actions per network
+    int nlayers = 1;         // hidden layers (feed-forward only)
+    int nhiddens2 = 0;       // ignored, as in the reference
+    int bias = 0;            // 1: hidden and output units have biases
+    int netType = 0;         // 0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM
+    int actFunct = 2;        // hidden: 0 copy, 1 logistic, 2 tanh, 3 linear, 4 binary
+    int outType = 2;         // outputs, the same codes
+    int wInit = 0;           // 0 Xavier, 1 normalised rows, 2 uniform(-wrange, wrange)
+    int clip = 0;            // 1: clip inputs to [-5, 5]
+    int normalize = 0;       // 1: normalise inputs by running statistics
+    int randAct = 0;         // action noise: 0 none, 1 Gaussian * randActR, 2 evolvable std
+    double randActR = 0.01;
+    double wrange = 1.0;
+    int nbins = 1;           // output neurons per action (argmax decoding when > 1)
+    double low = -1.0;       // action range (linear outputs are not clipped to it)
+    double high = 1.0;
+};
+
 class Evonet {
 public:
+    explicit Evonet(const EvonetDef& def);
     // Same 20 arguments, same order and meaning as the reference PyEvonet constructor.
     Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
            int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,

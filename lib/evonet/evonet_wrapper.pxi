@@ -5,27 +5,59 @@
 # C-contiguity, writeable) when registered, and a reference to it is kept here so it
 # stays alive while C++ points into it.
 
+cdef EvonetDef _DEFAULT_DEFINITION  # C++'s default field values
+# The fields of a network definition and their defaults, in the constructor's order (read
+# from the C++ struct, evo::EvonetDef; ninputs and noutputs must be given). Read-only.
+NETWORK_DEFAULTS = MappingProxyType(_DEFAULT_DEFINITION)
+
+
+cdef EvonetDef _definition(tuple args, dict kwargs) except *:
+    """The definition the constructor's arguments give: the 20 reference arguments in
+    order, or keywords over the defaults."""
+    if args and kwargs:
+        raise TypeError("PyEvonet takes either the 20 reference arguments or keyword arguments, "
+                        "not both")
+    names = list(NETWORK_DEFAULTS)
+    if args:
+        if len(args) != len(names):
+            raise TypeError(f"PyEvonet takes {len(names)} positional arguments ({', '.join(names)}), "
+                            f"got {len(args)}")
+        return dict(zip(names, args))
+    unknown = sorted(set(kwargs) - set(names))
+    if unknown:
+        raise TypeError(f"PyEvonet: unknown argument {unknown[0]!r}; the arguments are "
+                        f"{', '.join(names)}")
+    for name in ("ninputs", "noutputs"):
+        if name not in kwargs:
+            raise TypeError(f"PyEvonet: {name} has no default and must be given")
+    return dict(NETWORK_DEFAULTS, **kwargs)
+
+
 cdef class PyEvonet:
     """One or more networks of identical topology, updated together.
 
     PyEvonet(nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2,
              bias, netType, actFunct, outType, wInit, clip, normalize, randAct, randActR,
              wrange, nbins, low, high)
+    or by keywords, each field defaulting to NETWORK_DEFAULTS (ninputs and noutputs have
+    none), e.g. PyEvonet(ninputs=3, nhiddens=10, noutputs=1, bias=1, netType=3).
     netType 0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM; activation codes
     0 copy, 1 logistic, 2 tanh, 3 linear, 4 binary; wInit 0 xavier, 1 normalised rows,
     2 uniform(-wrange, wrange); randAct 0 none, 1 Gaussian * randActR, 2 evolvable std.
     """
 
-    def __cinit__(self, int nnetworks, int heterogeneous, int ninputs, int nhiddens,
-                  int noutputs, int nlayers, int nhiddens2, int bias, int netType,
-                  int actFunct, int outType, int wInit, int clip, int normalize, int randAct,
-                  double randActR, double wrange, int nbins, double low, double high):
-        self.cnet = new Evonet(nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers,
-                               nhiddens2, bias, netType, actFunct, outType, wInit, clip,
-                               normalize, randAct, randActR, wrange, nbins, low, high)
+    def __cinit__(self, *args, **kwargs):
+        cdef EvonetDef d = _definition(args, kwargs)
+        self.cnet = new Evonet(d)
+        self._definition = d
         self._ready = False
         for line in self.cnet.warnings().decode().splitlines():
             warnings.warn(f"PyEvonet: {line}", stacklevel=2)
+
+    def definition(self):
+        """The fields this network was built from (before any range fix), as a dict:
+        PyEvonet(**n.definition()) builds the same network."""
+        return dict(self._definition)
 
     def __dealloc__(self):
         del self.cnet
