@@ -31,4 +31,11 @@ EpisodeResult run_episode(Evonet& net, Task& task, int maxsteps) {
     return result;
 }
 
+// n episodes one after the other, in one call: a candidate's trials without a return to
+// Python between them (the same numbers as n calls of run_episode).
+template <class Task>
+void run_episodes(Evonet& net, Task& task, int n, int maxsteps, EpisodeResult* out) {
+    for (int e = 0; e < n; ++e) out[e] = run_episode(net, task, maxsteps);
+}
+
 }  // namespace evo

@@ -14,9 +14,14 @@ cdef extern from "episode.h" namespace "evo":
         double total_reward
         int steps
     EpisodeResult run_episode[T](Evonet&, T&, int) except + nogil
+    void run_episodes[T](Evonet&, T&, int, int, EpisodeResult*) except + nogil
 
 cdef extern from "records.h" namespace "evo::RecordWriter":
     int kRecordSize
+
+
+cdef list _episode_list(vector[EpisodeResult]& results):
+    return [(r.total_reward, r.steps) for r in results]
 
 
 cdef class _ErProblemBase:
@@ -120,6 +125,11 @@ cdef class _ErProblemBase:
             raise ValueError("run_episode: the network must read this task's observation buffer "
                              "(copyInput) and write its action buffer (copyOutput)")
         return pn
+
+    cdef int _episodes_count(self, int n) except -1:
+        if n < 1:
+            raise ValueError(f"run_episodes: the number of episodes must be >= 1, got {n}")
+        return n
 
     cdef tuple _kept_alive(self, PyEvonet pn):
         """Every array C++ points into during an episode: while run_episode holds these,

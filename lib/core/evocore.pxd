@@ -5,6 +5,7 @@
 # Evonet's C++ methods belongs in the core (a .pxi included by evocore.pyx), since another
 # module would have to compile evonet.cpp again and hold a second copy of the class.
 from libc.stdint cimport uint64_t
+from libcpp cimport bool as cbool
 from libcpp.string cimport string
 
 cdef extern from "evonet.h" namespace "evo":
@@ -31,6 +32,11 @@ cdef extern from "evonet.h" namespace "evo":
         void initWeights() except +
         void resetNet()
         void updateNet() except +
+        void updateActive(const unsigned char* active) except + nogil
+        cbool heterogeneous()
+        cbool hasActionNoise()
+        cbool normalizes()
+        EvonetDef definition(int n)
         void normphase(int phase)
         void updateNormalizationVectors()
         void setNormalizationVectors() except +

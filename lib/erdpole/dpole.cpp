@@ -1,7 +1,12 @@
 #include "dpole.h"
 
 #include <cmath>
+#include <algorithm>
+#include <cstring>
 
+#include <vector>
+
+#include "episode.h"
 #include "records.h"
 #include "sincos.h"
 
@@ -42,20 +47,28 @@ constexpr PoleTerms kPole[2] = {
      0.75 * M::pole_mass[1], -0.75 / M::pole_half_length[1]},
 };
 
+// A value of type T (double, or v4d: four episodes in lock-step) with v on every lane.
+template <class T> inline T splat(double v) { return v; }
+template <> inline v4d splat<v4d>(double v) { return v4d{v, v, v, v}; }
+
+template <class T> using StateOf = std::array<T, M::state_size>;
+
 // One sin and one cos per pole; one division; no branches but the range test in sinCos.
-DPOLE_INLINE void derivatives(const State& s, double force, State& ds) {
-    double num = force;
-    double den = M::cart_mass + M::pole_mass[0] + M::pole_mass[1];
-    double sin_th[2], cos_th[2], fric[2];
+// T is double, or v4d for four episodes: the same operations on every lane.
+template <class T>
+DPOLE_INLINE void derivatives(const StateOf<T>& s, T force, StateOf<T>& ds) {
+    T num = force;
+    T den = splat<T>(M::cart_mass + M::pole_mass[0] + M::pole_mass[1]);
+    T sin_th[2], cos_th[2], fric[2];
     for (int i = 0; i < 2; ++i) {
-        const double thd = s[3 + 2 * i];
+        const T thd = s[3 + 2 * i];
         const PoleTerms& p = kPole[i];
         sinCos(s[2 + 2 * i], sin_th[i], cos_th[i]);
         fric[i] = p.friction * thd;
         num += p.ml * thd * thd * sin_th[i] + p.m075 * cos_th[i] * (fric[i] + M::gravity * sin_th[i]);
         den -= p.m075 * cos_th[i] * cos_th[i];      // m (1 - 0.75 cos^2)
     }
-    const double xdd = num / den;
+    const T xdd = num / den;
     ds[0] = s[1];
     ds[1] = xdd;
     for (int i = 0; i < 2; ++i) {
@@ -64,17 +77,37 @@ DPOLE_INLINE void derivatives(const State& s, double force, State& ds) {
     }
 }
 
-DPOLE_INLINE void rk4(State& s, double force) {
+// Groups of four lock-step episodes advanced together: their RK4 stages interleave, so
+// the CPU overlaps the groups' dependency chains (a stage waits on sin/cos and a division).
+constexpr int kMaxGroups = 4;
+
+// One RK4 step of `count` <= kMaxGroups independent states (one, for a single episode).
+template <class T>
+DPOLE_INLINE void rk4(StateOf<T>* s, const T* force, int count) {
     constexpr double h = M::tau, half = 0.5 * M::tau;
-    State k1, k2, k3, k4, tmp;
-    derivatives(s, force, k1);
-    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k1[j];
-    derivatives(tmp, force, k2);
-    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k2[j];
-    derivatives(tmp, force, k3);
-    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + h * k3[j];
-    derivatives(tmp, force, k4);
-    for (int j = 0; j < 6; ++j) s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    StateOf<T> k1[kMaxGroups], k2[kMaxGroups], k3[kMaxGroups], k4[kMaxGroups], tmp[kMaxGroups];
+    for (int g = 0; g < count; ++g) derivatives(s[g], force[g], k1[g]);
+    for (int g = 0; g < count; ++g)
+        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + half * k1[g][j];
+    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k2[g]);
+    for (int g = 0; g < count; ++g)
+        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + half * k2[g][j];
+    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k3[g]);
+    for (int g = 0; g < count; ++g)
+        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + h * k3[g][j];
+    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k4[g]);
+    for (int g = 0; g < count; ++g)
+        for (int j = 0; j < 6; ++j)
+            s[g][j] += h / 6.0 * (k1[g][j] + 2.0 * k2[g][j] + 2.0 * k3[g][j] + k4[g][j]);
+}
+
+// The reference applied F = 10 * action without clipping; we clip to [-1, 1] (a NaN
+// action stays NaN and ends the episode through failed()).
+static double force_of(float action) {
+    double a = action;
+    if (a > 1.0) a = 1.0;
+    if (a < -1.0) a = -1.0;
+    return M::force_magnitude * a;
 }
 
 // Written as "not inside" so that a NaN state (e.g. from a NaN action) counts as failure.
@@ -93,8 +126,12 @@ void DpoleTask::observe(const DpoleState& s, float* obs) {
 
 // U(-r, r) from the top 53 bits of one draw (Rng::uniform): the same numbers on every
 // platform, and those std::mt19937_64 gave before (Rng's engine is that generator).
+void DpoleTask::draw_start(Rng& rng, State& x) {
+    for (int j = 0; j < M::state_size; ++j) x[j] = M::init_range[j] * (2.0 * rng.uniform() - 1.0);
+}
+
 void DpoleTask::reset(DpoleState& s, float* obs) {
-    for (int j = 0; j < M::state_size; ++j) s.x[j] = M::init_range[j] * (2.0 * s.rng.uniform() - 1.0);
+    draw_start(s.rng, s.x);
     s.done = false;
     observe(s, obs);
 }
@@ -106,16 +143,124 @@ void DpoleTask::set_state(DpoleState& s, const State& x, float* obs) {
 }
 
 double DpoleTask::step(DpoleState& s, const float* act, float* obs) {
-    // The reference applied F = 10 * action without clipping; we clip to [-1, 1]
-    // (a NaN action stays NaN and ends the episode through failed()).
-    double a = act[0];
-    if (a > 1.0) a = 1.0;
-    if (a < -1.0) a = -1.0;
-    const double force = M::force_magnitude * a;
-    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4(s.x, force);
+    const double force = force_of(act[0]);
+    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4<double>(&s.x, &force, 1);
     s.done = failed(s.x);
     observe(s, obs);
     return s.done ? 0.0 : 1.0;
+}
+
+namespace {
+// The states of lock-step episodes, lane-major by groups of four: group g holds episodes
+// 4g..4g+3, variable j of its lanes at x[(g * 6 + j) * 4 ...]. Finished episodes' lanes
+// are zeroed, so they cost no library sin/cos while the others run.
+class DpoleLanes {
+public:
+    explicit DpoleLanes(int n) : groups_((n + 3) / 4), x_(static_cast<size_t>(groups_) * 24, 0.0) {}
+    int groups() const { return groups_; }
+    double& at(int e, int j) { return x_[(static_cast<size_t>(e / 4) * 6 + j) * 4 + e % 4]; }
+    StateOf<v4d> load(int g) const {
+        StateOf<v4d> s;
+        for (int j = 0; j < 6; ++j) std::memcpy(&s[j], &x_[(static_cast<size_t>(g) * 6 + j) * 4], sizeof(v4d));
+        return s;
+    }
+    void store_lane(int g, int k, const StateOf<v4d>& s) {
+        for (int j = 0; j < 6; ++j) x_[(static_cast<size_t>(g) * 6 + j) * 4 + k] = s[j][k];
+    }
+    State state(int e) {
+        State s;
+        for (int j = 0; j < 6; ++j) s[j] = at(e, j);
+        return s;
+    }
+    void clear(int e) {
+        for (int j = 0; j < 6; ++j) at(e, j) = 0.0;
+    }
+
+private:
+    int groups_;
+    std::vector<double> x_;
+};
+
+DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
+                           State& last, bool& last_done) {
+    const int n = nets.nnetworks();
+    std::vector<float> obs(static_cast<size_t>(M::ninputs) * n), act(static_cast<size_t>(n), 0.0f);
+    std::vector<uint8_t> active(static_cast<size_t>(n), maxsteps > 0 ? 1 : 0);
+    DpoleLanes lanes(n);
+    DpoleState s;  // one episode's state, for the scalar functions
+    for (int e = 0; e < n; ++e) {
+        DpoleTask::draw_start(rng, s.x);
+        for (int j = 0; j < 6; ++j) lanes.at(e, j) = s.x[j];
+        DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+        out[e] = EpisodeResult{0.0, 0};
+    }
+    last = lanes.state(n - 1);
+    last_done = false;
+    nets.setInput(obs.data());
+    nets.setOutput(act.data());
+    nets.resetNet();
+    int running = maxsteps > 0 ? n : 0;
+    while (running > 0) {
+        nets.updateActive(active.data());
+        for (int g0 = 0; g0 < lanes.groups(); g0 += kMaxGroups) {
+            const int count = std::min(kMaxGroups, lanes.groups() - g0);
+            v4d force[kMaxGroups];
+            StateOf<v4d> x[kMaxGroups];
+            bool any = false;
+            for (int g = 0; g < count; ++g) {
+                force[g] = v4d{0.0, 0.0, 0.0, 0.0};
+                for (int k = 0; k < 4; ++k) {
+                    const int e = 4 * (g0 + g) + k;
+                    if (e < n && active[e]) {
+                        force[g][k] = force_of(act[e]);
+                        any = true;
+                    }
+                }
+                x[g] = lanes.load(g0 + g);
+            }
+            if (!any) continue;
+            for (int r = 0; r < M::rk4_steps_per_action; ++r) rk4<v4d>(x, force, count);
+            for (int e = 4 * g0; e < std::min(n, 4 * (g0 + count)); ++e) {
+                if (!active[e]) continue;
+                const int g = e / 4 - g0, k = e % 4;
+                for (int j = 0; j < 6; ++j) s.x[j] = x[g][j][k];
+                s.done = failed(s.x);
+                DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+                out[e].total_reward += s.done ? 0.0 : 1.0;
+                ++out[e].steps;
+                if (e == n - 1) {
+                    last = s.x;
+                    last_done = s.done;
+                }
+                if (s.done || out[e].steps >= maxsteps) {
+                    active[e] = 0;
+                    --running;
+                    lanes.clear(e);
+                } else {
+                    lanes.store_lane(e / 4, k, x[g]);
+                }
+            }
+        }
+    }
+}
+}  // namespace
+
+// The loop is compiled twice, as the network's step is: portable, and for AVX2 (four
+// lanes in one register), chosen as the network chooses; both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) static void lockstep_avx2(Evonet& nets, Rng& rng, int maxsteps,
+                                                          EpisodeResult* out, State& last,
+                                                          bool& last_done) {
+    lockstep(nets, rng, maxsteps, out, last, last_done);
+}
+#endif
+
+void run_dpole_lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
+                        State& last, bool& last_done) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (nets.usesAvx2()) return lockstep_avx2(nets, rng, maxsteps, out, last, last_done);
+#endif
+    lockstep(nets, rng, maxsteps, out, last, last_done);
 }
 
 bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 
+#include "evonet.h"
 #include "rng.h"
 #include "task_buffers.h"
 
@@ -53,6 +54,8 @@ struct DpoleTask {
     // Records written by render(): 8 drawing records and the closing type-0 record.
     static constexpr int render_records = 9;
 
+    // A start state from `rng` (6 uniform draws), as reset draws it.
+    static void draw_start(Rng& rng, std::array<double, DpoleModel::state_size>& x);
     // Draws a new initial state and writes the first observation.
     static void reset(DpoleState& s, float* obs);
     // Reads the action, advances one control step, writes the observation. Returns 1
@@ -63,6 +66,18 @@ struct DpoleTask {
     static void observe(const DpoleState& s, float* obs);
     static bool render(const DpoleState& s, double* out, int capacity_doubles);
 };
+
+struct EpisodeResult;
+
+// n episodes of one network in lock-step: the same numbers as n episodes one after the
+// other (run_episode), with the starts drawn from `rng` in episode order. `nets` holds n
+// networks sharing one parameter set, without action noise or normalisation (their
+// outputs depend on their own episode only); its input and output buffers are set here.
+// The physics of four episodes advances at once on the lanes of a v4d; the network of a
+// finished episode is no longer updated. `last` and `last_done` receive the last
+// episode's final state.
+void run_dpole_lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
+                        std::array<double, DpoleModel::state_size>& last, bool& last_done);
 
 // One episode with the caller's buffers: the task object of the Python module and of
 // run_episode.
@@ -96,6 +111,15 @@ public:
         state_.done = false;
         if (buf_.obs) DpoleTask::observe(state_, buf_.obs);
         if (buf_.done) *buf_.done = 0;
+    }
+    // n = nets.nnetworks() episodes in lock-step (run_dpole_lockstep), the starts drawn
+    // from this task's generator; afterwards the task holds the last episode's final
+    // state and observation, as after n calls of run_episode (the action buffer is not
+    // written: the networks write their own).
+    void run_lockstep(Evonet& nets, int maxsteps, EpisodeResult* out) {
+        run_dpole_lockstep(nets, state_.rng, maxsteps, out, state_.x, state_.done);
+        if (buf_.obs) DpoleTask::observe(state_, buf_.obs);
+        if (buf_.done) *buf_.done = state_.done ? 1 : 0;
     }
     int render_records_needed() const { return DpoleTask::render_records; }
     bool render(double* out, int capacity_doubles) const {

@@ -12,6 +12,7 @@ cdef extern from "dpole.h" namespace "evo":
         cbool done()
         int render_records_needed()
         cbool render(double* out, int capacity_doubles)
+        void run_lockstep(Evonet& nets, int maxsteps, EpisodeResult* out) except + nogil
 
 cdef extern from "dpole.h":
     int kDpoleInputs "evo::Dpole::kInputs"
@@ -55,6 +56,9 @@ cdef class ErDpoleProblem(_ErProblemBase):
     records (track, end stops, cart, wheels, poles; pixels, 50 px/m, centre x = 200 px;
     colours RGB in [0, 1]) into the copyDobj buffer, closed by a type-0 record."""
     cdef Dpole* task
+    cdef Evonet* _lockstep_nets         # networks for lock-step episodes, built on first use
+    cdef object _lockstep_owner         # the PyEvonet they copy
+    cdef int _lockstep_n
 
     def __cinit__(self):
         self.task = new Dpole(0)
@@ -64,6 +68,7 @@ cdef class ErDpoleProblem(_ErProblemBase):
 
     def __dealloc__(self):
         del self.task
+        del self._lockstep_nets
 
     cdef int _done_flag(self):
         return self.task.done()
@@ -114,3 +119,32 @@ cdef class ErDpoleProblem(_ErProblemBase):
             r = run_episode[Dpole](pn.cnet[0], self.task[0], maxsteps)
         del keep_alive
         return r.total_reward, r.steps
+
+    def run_episodes(self, netobj, int n, int maxsteps):
+        """n episodes of one network in one call, without the GIL: a list of (total_reward,
+        steps), the numbers of n calls of run_episode. When the network cannot make the
+        episodes depend on one another (one network, no action noise, no normalisation),
+        they advance in lock-step (run_dpole_lockstep): four episodes' physics at once,
+        each on its own copy of the network's state, the finished ones masked."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        cdef vector[EpisodeResult] results = vector[EpisodeResult](self._episodes_count(n))
+        keep_alive = self._kept_alive(pn)
+        if pn.cnet.nnetworks() != 1 or pn.cnet.hasActionNoise() or pn.cnet.normalizes():
+            with nogil:
+                run_episodes[Dpole](pn.cnet[0], self.task[0], n, maxsteps, results.data())
+        else:
+            nets = self._lockstep(pn, n)
+            with nogil:
+                self.task.run_lockstep(nets[0], maxsteps, results.data())
+        del keep_alive
+        return _episode_list(results)
+
+    cdef Evonet* _lockstep(self, PyEvonet pn, int n) except NULL:
+        """n networks like pn's, reading pn's parameters (they change in place between calls)."""
+        if self._lockstep_nets == NULL or self._lockstep_owner is not pn or self._lockstep_n != n:
+            del self._lockstep_nets
+            self._lockstep_nets = NULL
+            self._lockstep_nets = new Evonet(pn.cnet.definition(n))
+            self._lockstep_owner, self._lockstep_n = pn, n
+        self._lockstep_nets.setGenotype(<double*>cnp.PyArray_DATA(<cnp.ndarray>pn._genotype))
+        return self._lockstep_nets

@@ -77,7 +77,7 @@ Evonet::Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int 
                        wrange, nbins, low, high}) {}
 
 // nhiddens2 is ignored, as in the original.
-Evonet::Evonet(const EvonetDef& def) {
+Evonet::Evonet(const EvonetDef& def) : def_(def) {
     const int nnetworks = def.nnetworks, heterogeneous = def.heterogeneous, ninputs = def.ninputs,
               nhiddens = def.nhiddens, noutputs = def.noutputs, bias = def.bias,
               netType = def.netType, actFunct = def.actFunct, outType = def.outType,
@@ -348,8 +348,9 @@ EVO_INLINE void Evonet::writeActions(const double* p, const double* a, float* y)
     }
 }
 
-EVO_INLINE void Evonet::updateAll() {
+EVO_INLINE void Evonet::updateAll(const uint8_t* active) {
     for (int n = 0; n < nnets_; ++n) {
+        if (active && !active[n]) continue;
         const double* p = genotype_ + (hetero_ ? static_cast<long>(n) * nsingle_ : 0);
         float* x = input_ + static_cast<long>(n) * nin_;
         double* a = act_ + static_cast<long>(n) * nneur_;
@@ -364,19 +365,26 @@ EVO_INLINE void Evonet::updateAll() {
     }
 }
 
-void Evonet::updateAllPortable() { updateAll(); }
+void Evonet::updateAllPortable(const uint8_t* active) { updateAll(active); }
 
 #if EVONET_HAVE_AVX2_BUILD
-__attribute__((target("avx2"))) void Evonet::updateAllAvx2() { updateAll(); }
+__attribute__((target("avx2"))) void Evonet::updateAllAvx2(const uint8_t* active) { updateAll(active); }
 #else
-void Evonet::updateAllAvx2() { updateAll(); }
+void Evonet::updateAllAvx2(const uint8_t* active) { updateAll(active); }
 #endif
 
 void Evonet::updateNet() {
     if (!genotype_ || !input_ || !output_)
         throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
-    if (useAvx2_) updateAllAvx2();
-    else updateAllPortable();
+    if (useAvx2_) updateAllAvx2(nullptr);
+    else updateAllPortable(nullptr);
+}
+
+void Evonet::updateActive(const uint8_t* active) {
+    if (!genotype_ || !input_ || !output_)
+        throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
+    if (useAvx2_) updateAllAvx2(active);
+    else updateAllPortable(active);
 }
 
 void Evonet::normphase(int phase) { normphase_ = phase == 1 ? 1 : 0; }

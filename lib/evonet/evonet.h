@@ -62,6 +62,22 @@ public:
     void initWeights();
     void resetNet();
     void updateNet();
+    // updateNet for the networks n with active[n] != 0 only (nnetworks flags); the others
+    // keep their state and outputs. Episodes in lock-step mask the finished ones with it.
+    void updateActive(const uint8_t* active);
+    // the definition's fields that lock-step episodes need to know (after the range fixes)
+    bool heterogeneous() const { return hetero_ != 0; }
+    bool hasActionNoise() const { return randAct_ != 0; }
+    bool normalizes() const { return normalize_ != 0; }
+    // whether the step runs its AVX2 build (code that runs beside it may choose alike)
+    bool usesAvx2() const { return useAvx2_; }
+    // n networks like this one's (of one network) sharing its parameters
+    EvonetDef definition(int n) const {
+        EvonetDef d = def_;
+        d.nnetworks = n;
+        d.heterogeneous = 0;
+        return d;
+    }
 
     void normphase(int phase);
     void updateNormalizationVectors();
@@ -98,6 +114,7 @@ private:
     double randActR_, wrange_, low_, high_;
     std::vector<int> layers_;        // FF hidden layer sizes (one entry per layer, may be empty)
     std::string warnings_;
+    EvonetDef def_;                  // as given to the constructor
 
     // parameter layout of one network (offsets into its slice of the genotype)
     int nsingle_;                    // parameters of one network
@@ -130,10 +147,10 @@ private:
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
     bool useAvx2_ = false;
-    void updateAll();
+    void updateAll(const uint8_t* active);
     int lstmPaddedUnits() const { return (nhid_ + 3) / 4 * 4; }
-    void updateAllPortable();
-    void updateAllAvx2();
+    void updateAllPortable(const uint8_t* active);
+    void updateAllAvx2(const uint8_t* active);
 
     void buildLayout();
     void prepareInputs(float* x, double* a);

@@ -131,13 +131,14 @@ class Policy:
         total_return, total_steps = 0.0, 0
         self.collected_stats = None
         zeros = np.zeros(self.ninputs)
+        batch = None if gathering or watcher else self.all_episodes(ntrials)
         for trial in range(ntrials):
             gather = gathering and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
             if gather:
                 if self.collected_stats is None:
                     self.net.setNormalizationStats(zeros, zeros, 0.0)
                 self.net.normphase(1)
-            episode_return, steps = self.episode(trial, watcher)
+            episode_return, steps = batch[trial] if batch else self.episode(trial, watcher)
             if gather:
                 self.net.normphase(0)
                 self.collected_stats = self.net.getNormalizationStats()
@@ -149,6 +150,11 @@ class Policy:
 
     def seed_episodes(self, seed: int) -> None:
         self.net.seed(seed)
+
+    def all_episodes(self, ntrials: int) -> list | None:
+        """[(return, steps)] of the ntrials episodes in one call, where the environment
+        can (the same numbers as `episode` one by one), else None."""
+        return None
 
     def episode(self, trial: int, watcher) -> tuple:
         raise NotImplementedError
@@ -223,6 +229,10 @@ class ErPolicy(Policy):
     def seed_episodes(self, seed: int) -> None:
         super().seed_episodes(seed)
         self.env.seed(seed)
+
+    def all_episodes(self, ntrials: int) -> list:
+        # a candidate's episodes in one compiled call (ErDpole: in lock-step)
+        return self.env.run_episodes(self.net, ntrials, self.maxsteps)
 
     def episode(self, trial: int, watcher) -> tuple:
         if watcher is None:   # nothing watches each step: the whole episode runs in C++

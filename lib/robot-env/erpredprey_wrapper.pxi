@@ -122,6 +122,17 @@ cdef class ErPredpreyProblem(_ErProblemBase):
         del keep_alive
         return r.total_reward, r.steps
 
+    def run_episodes(self, netobj, int n, int maxsteps):
+        """n episodes one after the other in one call without the GIL, as n calls of
+        run_episode would run them: a list of (total_reward, steps)."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        cdef vector[EpisodeResult] results = vector[EpisodeResult](self._episodes_count(n))
+        keep_alive = self._kept_alive(pn)
+        with nogil:
+            run_episodes[ErPredprey](pn.cnet[0], self.task[0], n, maxsteps, results.data())
+        del keep_alive
+        return _episode_list(results)
+
     def render(self):
         """Fills the display buffer (0.12 px per mm)."""
         self._require_dobj()
