@@ -1,7 +1,6 @@
 #include "dpole.h"
 
 #include <cmath>
-#include <algorithm>
 #include <cstring>
 
 #include <vector>
@@ -77,28 +76,18 @@ DPOLE_INLINE void derivatives(const StateOf<T>& s, T force, StateOf<T>& ds) {
     }
 }
 
-// Groups of four lock-step episodes advanced together: their RK4 stages interleave, so
-// the CPU overlaps the groups' dependency chains (a stage waits on sin/cos and a division).
-constexpr int kMaxGroups = 4;
-
-// One RK4 step of `count` <= kMaxGroups independent states (one, for a single episode).
 template <class T>
-DPOLE_INLINE void rk4(StateOf<T>* s, const T* force, int count) {
+DPOLE_INLINE void rk4(StateOf<T>& s, T force) {
     constexpr double h = M::tau, half = 0.5 * M::tau;
-    StateOf<T> k1[kMaxGroups], k2[kMaxGroups], k3[kMaxGroups], k4[kMaxGroups], tmp[kMaxGroups];
-    for (int g = 0; g < count; ++g) derivatives(s[g], force[g], k1[g]);
-    for (int g = 0; g < count; ++g)
-        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + half * k1[g][j];
-    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k2[g]);
-    for (int g = 0; g < count; ++g)
-        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + half * k2[g][j];
-    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k3[g]);
-    for (int g = 0; g < count; ++g)
-        for (int j = 0; j < 6; ++j) tmp[g][j] = s[g][j] + h * k3[g][j];
-    for (int g = 0; g < count; ++g) derivatives(tmp[g], force[g], k4[g]);
-    for (int g = 0; g < count; ++g)
-        for (int j = 0; j < 6; ++j)
-            s[g][j] += h / 6.0 * (k1[g][j] + 2.0 * k2[g][j] + 2.0 * k3[g][j] + k4[g][j]);
+    StateOf<T> k1, k2, k3, k4, tmp;
+    derivatives(s, force, k1);
+    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k1[j];
+    derivatives(tmp, force, k2);
+    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k2[j];
+    derivatives(tmp, force, k3);
+    for (int j = 0; j < 6; ++j) tmp[j] = s[j] + h * k3[j];
+    derivatives(tmp, force, k4);
+    for (int j = 0; j < 6; ++j) s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
 }
 
 // The reference applied F = 10 * action without clipping; we clip to [-1, 1] (a NaN
@@ -144,7 +133,7 @@ void DpoleTask::set_state(DpoleState& s, const State& x, float* obs) {
 
 double DpoleTask::step(DpoleState& s, const float* act, float* obs) {
     const double force = force_of(act[0]);
-    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4<double>(&s.x, &force, 1);
+    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4<double>(s.x, force);
     s.done = failed(s.x);
     observe(s, obs);
     return s.done ? 0.0 : 1.0;
@@ -202,28 +191,23 @@ DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* 
     int running = maxsteps > 0 ? n : 0;
     while (running > 0) {
         nets.updateActive(active.data());
-        for (int g0 = 0; g0 < lanes.groups(); g0 += kMaxGroups) {
-            const int count = std::min(kMaxGroups, lanes.groups() - g0);
-            v4d force[kMaxGroups];
-            StateOf<v4d> x[kMaxGroups];
+        for (int g = 0; g < lanes.groups(); ++g) {
+            v4d force = {0.0, 0.0, 0.0, 0.0};
             bool any = false;
-            for (int g = 0; g < count; ++g) {
-                force[g] = v4d{0.0, 0.0, 0.0, 0.0};
-                for (int k = 0; k < 4; ++k) {
-                    const int e = 4 * (g0 + g) + k;
-                    if (e < n && active[e]) {
-                        force[g][k] = force_of(act[e]);
-                        any = true;
-                    }
+            for (int k = 0; k < 4; ++k) {
+                const int e = 4 * g + k;
+                if (e < n && active[e]) {
+                    force[k] = force_of(act[e]);
+                    any = true;
                 }
-                x[g] = lanes.load(g0 + g);
             }
             if (!any) continue;
-            for (int r = 0; r < M::rk4_steps_per_action; ++r) rk4<v4d>(x, force, count);
-            for (int e = 4 * g0; e < std::min(n, 4 * (g0 + count)); ++e) {
-                if (!active[e]) continue;
-                const int g = e / 4 - g0, k = e % 4;
-                for (int j = 0; j < 6; ++j) s.x[j] = x[g][j][k];
+            StateOf<v4d> x = lanes.load(g);
+            for (int r = 0; r < M::rk4_steps_per_action; ++r) rk4<v4d>(x, force);
+            for (int k = 0; k < 4; ++k) {
+                const int e = 4 * g + k;
+                if (e >= n || !active[e]) continue;
+                for (int j = 0; j < 6; ++j) s.x[j] = x[j][k];
                 s.done = failed(s.x);
                 DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
                 out[e].total_reward += s.done ? 0.0 : 1.0;
@@ -237,7 +221,7 @@ DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* 
                     --running;
                     lanes.clear(e);
                 } else {
-                    lanes.store_lane(e / 4, k, x[g]);
+                    lanes.store_lane(g, k, x);
                 }
             }
         }
