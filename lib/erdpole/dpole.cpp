@@ -1,7 +1,12 @@
 #include "dpole.h"
 
 #include <cmath>
+#include <cstring>
 
+#include <vector>
+
+#include "episode.h"
+#include "records.h"
 #include "sincos.h"
 
 // Forced inlining lets the compiler keep the RK4 stages in registers instead of passing
@@ -18,18 +23,13 @@ namespace {
 using M = DpoleModel;
 
 // Drawing layout (pixels, y up): 50 px per metre, track centre at x = 200 px.
-constexpr double kPixelsPerMetre = 50.0;
+constexpr double kPixelsPerMetre = DpoleTask::kPixelsPerMetre;
 constexpr double kCentreX = 200.0;
 constexpr double kTrackY = 100.0;
 constexpr double kCartHalfWidth = 12.0;
 constexpr double kCartHeight = 10.0;
 constexpr double kWheelRadius = 3.0;
-
-void put(double* rec, double type, double a, double b, double c, double d,
-         double r, double g, double bl) {
-    rec[0] = type; rec[1] = a; rec[2] = b; rec[3] = c; rec[4] = d;
-    rec[5] = r; rec[6] = g; rec[7] = bl; rec[8] = 0.0; rec[9] = 0.0;
-}
+using State = std::array<double, M::state_size>;
 }  // namespace
 
 // Per-pole constants of the equations, so a derivative evaluation has no division but one.
@@ -46,20 +46,28 @@ constexpr PoleTerms kPole[2] = {
      0.75 * M::pole_mass[1], -0.75 / M::pole_half_length[1]},
 };
 
+// A value of type T (double, or v4d: four episodes in lock-step) with v on every lane.
+template <class T> inline T splat(double v) { return v; }
+template <> inline v4d splat<v4d>(double v) { return v4d{v, v, v, v}; }
+
+template <class T> using StateOf = std::array<T, M::state_size>;
+
 // One sin and one cos per pole; one division; no branches but the range test in sinCos.
-DPOLE_INLINE void Dpole::derivatives(const State& s, double force, State& ds) {
-    double num = force;
-    double den = M::cart_mass + M::pole_mass[0] + M::pole_mass[1];
-    double sin_th[2], cos_th[2], fric[2];
+// T is double, or v4d for four episodes: the same operations on every lane.
+template <class T>
+DPOLE_INLINE void derivatives(const StateOf<T>& s, T force, StateOf<T>& ds) {
+    T num = force;
+    T den = splat<T>(M::cart_mass + M::pole_mass[0] + M::pole_mass[1]);
+    T sin_th[2], cos_th[2], fric[2];
     for (int i = 0; i < 2; ++i) {
-        const double thd = s[3 + 2 * i];
+        const T thd = s[3 + 2 * i];
         const PoleTerms& p = kPole[i];
         sinCos(s[2 + 2 * i], sin_th[i], cos_th[i]);
         fric[i] = p.friction * thd;
         num += p.ml * thd * thd * sin_th[i] + p.m075 * cos_th[i] * (fric[i] + M::gravity * sin_th[i]);
         den -= p.m075 * cos_th[i] * cos_th[i];      // m (1 - 0.75 cos^2)
     }
-    const double xdd = num / den;
+    const T xdd = num / den;
     ds[0] = s[1];
     ds[1] = xdd;
     for (int i = 0; i < 2; ++i) {
@@ -68,9 +76,10 @@ DPOLE_INLINE void Dpole::derivatives(const State& s, double force, State& ds) {
     }
 }
 
-DPOLE_INLINE void Dpole::rk4(State& s, double force) {
+template <class T>
+DPOLE_INLINE void rk4(StateOf<T>& s, T force) {
     constexpr double h = M::tau, half = 0.5 * M::tau;
-    State k1, k2, k3, k4, tmp;
+    StateOf<T> k1, k2, k3, k4, tmp;
     derivatives(s, force, k1);
     for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k1[j];
     derivatives(tmp, force, k2);
@@ -81,81 +90,186 @@ DPOLE_INLINE void Dpole::rk4(State& s, double force) {
     for (int j = 0; j < 6; ++j) s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
 }
 
+// The reference applied F = 10 * action without clipping; we clip to [-1, 1] (a NaN
+// action stays NaN and ends the episode through failed()).
+static double force_of(float action) {
+    double a = action;
+    if (a > 1.0) a = 1.0;
+    if (a < -1.0) a = -1.0;
+    return M::force_magnitude * a;
+}
+
 // Written as "not inside" so that a NaN state (e.g. from a NaN action) counts as failure.
-bool Dpole::failed() const {
-    const bool inside = std::fabs(state_[0]) <= M::track_limit &&
-                        std::fabs(state_[2]) <= M::angle_limit &&
-                        std::fabs(state_[4]) <= M::angle_limit;
+static bool failed(const State& x) {
+    const bool inside = std::fabs(x[0]) <= M::track_limit &&
+                        std::fabs(x[2]) <= M::angle_limit &&
+                        std::fabs(x[4]) <= M::angle_limit;
     return !inside;
 }
 
-void Dpole::writeObservation() const {
-    obs_[0] = static_cast<float>(state_[0] / M::x_scale);
-    obs_[1] = static_cast<float>(state_[2] / M::angle_scale);
-    obs_[2] = static_cast<float>(state_[4] / M::angle_scale);
+void DpoleTask::observe(const DpoleState& s, float* obs) {
+    obs[0] = static_cast<float>(s.x[0] / M::x_scale);
+    obs[1] = static_cast<float>(s.x[2] / M::angle_scale);
+    obs[2] = static_cast<float>(s.x[4] / M::angle_scale);
 }
 
-// U(-r, r) from the top 53 bits of one draw: same numbers on every platform.
-double Dpole::uniform(double half_range) {
-    const double u = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-    return half_range * (2.0 * u - 1.0);
+// U(-r, r) from the top 53 bits of one draw (Rng::uniform): the same numbers on every
+// platform, and those std::mt19937_64 gave before (Rng's engine is that generator).
+void DpoleTask::draw_start(Rng& rng, State& x) {
+    for (int j = 0; j < M::state_size; ++j) x[j] = M::init_range[j] * (2.0 * rng.uniform() - 1.0);
 }
 
-void Dpole::reset() {
-    for (int j = 0; j < M::state_size; ++j) state_[j] = uniform(M::init_range[j]);
-    done_ = false;
-    if (obs_) writeObservation();
-    if (done_buf_) *done_buf_ = 0;
+void DpoleTask::reset(DpoleState& s, float* obs) {
+    draw_start(s.rng, s.x);
+    s.done = false;
+    observe(s, obs);
 }
 
-void Dpole::setState(const State& s) {
-    state_ = s;
-    done_ = false;
-    if (obs_) writeObservation();
-    if (done_buf_) *done_buf_ = 0;
+void DpoleTask::set_state(DpoleState& s, const State& x, float* obs) {
+    s.x = x;
+    s.done = false;
+    observe(s, obs);
 }
 
-double Dpole::step() {
-    // The reference applied F = 10 * action without clipping; we clip to [-1, 1]
-    // (a NaN action stays NaN and ends the episode through failed()).
-    double a = act_[0];
-    if (a > 1.0) a = 1.0;
-    if (a < -1.0) a = -1.0;
-    const double force = M::force_magnitude * a;
-    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4(state_, force);
-    done_ = failed();
-    writeObservation();
-    *done_buf_ = done_ ? 1 : 0;
-    return done_ ? 0.0 : 1.0;
+double DpoleTask::step(DpoleState& s, const float* act, float* obs) {
+    const double force = force_of(act[0]);
+    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4<double>(s.x, force);
+    s.done = failed(s.x);
+    observe(s, obs);
+    return s.done ? 0.0 : 1.0;
 }
 
-void Dpole::render(double* out) const {
-    const double cx = kCentreX + kPixelsPerMetre * state_[0];
+namespace {
+// The states of lock-step episodes, lane-major by groups of four: group g holds episodes
+// 4g..4g+3, variable j of its lanes at x[(g * 6 + j) * 4 ...]. Finished episodes' lanes
+// are zeroed, so they cost no library sin/cos while the others run.
+class DpoleLanes {
+public:
+    explicit DpoleLanes(int n) : groups_((n + 3) / 4), x_(static_cast<size_t>(groups_) * 24, 0.0) {}
+    int groups() const { return groups_; }
+    double& at(int e, int j) { return x_[(static_cast<size_t>(e / 4) * 6 + j) * 4 + e % 4]; }
+    StateOf<v4d> load(int g) const {
+        StateOf<v4d> s;
+        for (int j = 0; j < 6; ++j) std::memcpy(&s[j], &x_[(static_cast<size_t>(g) * 6 + j) * 4], sizeof(v4d));
+        return s;
+    }
+    void store_lane(int g, int k, const StateOf<v4d>& s) {
+        for (int j = 0; j < 6; ++j) x_[(static_cast<size_t>(g) * 6 + j) * 4 + k] = s[j][k];
+    }
+    State state(int e) {
+        State s;
+        for (int j = 0; j < 6; ++j) s[j] = at(e, j);
+        return s;
+    }
+    void clear(int e) {
+        for (int j = 0; j < 6; ++j) at(e, j) = 0.0;
+    }
+
+private:
+    int groups_;
+    std::vector<double> x_;
+};
+
+DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
+                           State& last, bool& last_done) {
+    const int n = nets.nnetworks();
+    std::vector<float> obs(static_cast<size_t>(M::ninputs) * n), act(static_cast<size_t>(n), 0.0f);
+    std::vector<uint8_t> active(static_cast<size_t>(n), maxsteps > 0 ? 1 : 0);
+    DpoleLanes lanes(n);
+    DpoleState s;  // one episode's state, for the scalar functions
+    for (int e = 0; e < n; ++e) {
+        DpoleTask::draw_start(rng, s.x);
+        for (int j = 0; j < 6; ++j) lanes.at(e, j) = s.x[j];
+        DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+        out[e] = EpisodeResult{0.0, 0};
+    }
+    last = lanes.state(n - 1);
+    last_done = false;
+    nets.setInput(obs.data());
+    nets.setOutput(act.data());
+    nets.resetNet();
+    int running = maxsteps > 0 ? n : 0;
+    while (running > 0) {
+        nets.updateActive(active.data());
+        for (int g = 0; g < lanes.groups(); ++g) {
+            v4d force = {0.0, 0.0, 0.0, 0.0};
+            bool any = false;
+            for (int k = 0; k < 4; ++k) {
+                const int e = 4 * g + k;
+                if (e < n && active[e]) {
+                    force[k] = force_of(act[e]);
+                    any = true;
+                }
+            }
+            if (!any) continue;
+            StateOf<v4d> x = lanes.load(g);
+            for (int r = 0; r < M::rk4_steps_per_action; ++r) rk4<v4d>(x, force);
+            for (int k = 0; k < 4; ++k) {
+                const int e = 4 * g + k;
+                if (e >= n || !active[e]) continue;
+                for (int j = 0; j < 6; ++j) s.x[j] = x[j][k];
+                s.done = failed(s.x);
+                DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+                out[e].total_reward += s.done ? 0.0 : 1.0;
+                ++out[e].steps;
+                if (e == n - 1) {
+                    last = s.x;
+                    last_done = s.done;
+                }
+                if (s.done || out[e].steps >= maxsteps) {
+                    active[e] = 0;
+                    --running;
+                    lanes.clear(e);
+                } else {
+                    lanes.store_lane(g, k, x);
+                }
+            }
+        }
+    }
+}
+}  // namespace
+
+// The loop is compiled twice, as the network's step is: portable, and for AVX2 (four
+// lanes in one register), chosen as the network chooses; both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) static void lockstep_avx2(Evonet& nets, Rng& rng, int maxsteps,
+                                                          EpisodeResult* out, State& last,
+                                                          bool& last_done) {
+    lockstep(nets, rng, maxsteps, out, last, last_done);
+}
+#endif
+
+void run_dpole_lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
+                        State& last, bool& last_done) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (nets.usesAvx2()) return lockstep_avx2(nets, rng, maxsteps, out, last, last_done);
+#endif
+    lockstep(nets, rng, maxsteps, out, last, last_done);
+}
+
+bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {
+    const double cx = kCentreX + kPixelsPerMetre * s.x[0];
     const double left = kCentreX - kPixelsPerMetre * M::track_limit;
     const double right = kCentreX + kPixelsPerMetre * M::track_limit;
     const double top = kTrackY + kWheelRadius + kCartHeight;
-    double* rec = out;
+    RecordWriter w(out, capacity_doubles);
     // track and its two end stops (grey, black)
-    put(rec, 2, left, kTrackY, right, kTrackY, 0.5, 0.5, 0.5); rec += record_size;
-    put(rec, 2, left, kTrackY - 5, left, kTrackY + 25, 0.0, 0.0, 0.0); rec += record_size;
-    put(rec, 2, right, kTrackY - 5, right, kTrackY + 25, 0.0, 0.0, 0.0); rec += record_size;
+    w.put(2, left, kTrackY, right, kTrackY, 0.5, 0.5, 0.5);
+    w.put(2, left, kTrackY - 5, left, kTrackY + 25, 0.0, 0.0, 0.0);
+    w.put(2, right, kTrackY - 5, right, kTrackY + 25, 0.0, 0.0, 0.0);
     // cart body (blue) and wheels (black)
-    put(rec, 4, cx - kCartHalfWidth, kTrackY + kWheelRadius, cx + kCartHalfWidth, top, 0.2, 0.3, 0.8);
-    rec += record_size;
-    put(rec, 3, cx - 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
-    rec += record_size;
-    put(rec, 3, cx + 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
-    rec += record_size;
+    w.put(4, cx - kCartHalfWidth, kTrackY + kWheelRadius, cx + kCartHalfWidth, top, 0.2, 0.3, 0.8);
+    w.put(3, cx - 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
+    w.put(3, cx + 0.6 * kCartHalfWidth, kTrackY + kWheelRadius, kWheelRadius, 0, 0.0, 0.0, 0.0);
     // poles from the hinge on top of the cart; positive angles lean right (red long, green short)
     const double colours[2][3] = {{0.8, 0.1, 0.1}, {0.1, 0.6, 0.1}};
     for (int i = 0; i < 2; ++i) {
-        const double th = state_[2 + 2 * i];
+        const double th = s.x[2 + 2 * i];
         const double len = 2.0 * M::pole_half_length[i] * kPixelsPerMetre;
-        put(rec, 2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
-            colours[i][0], colours[i][1], colours[i][2]);
-        rec += record_size;
+        w.put(2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
+              colours[i][0], colours[i][1], colours[i][2]);
     }
-    put(rec, 0, 0, 0, 0, 0, 0, 0, 0);  // end of the list
+    return w.finish();
 }
 
 }  // namespace evo

@@ -69,10 +69,22 @@ bool chooseAvx2() {
 }  // namespace
 
 Evonet::Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
-               int nlayers, int /*nhiddens2: ignored, as in the original*/, int bias,
-               int netType, int actFunct, int outType, int wInit, int clip, int normalize,
-               int randAct, double randActR, double wrange, int nbins, double low,
-               double high) {
+               int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
+               int wInit, int clip, int normalize, int randAct, double randActR, double wrange,
+               int nbins, double low, double high)
+    : Evonet(EvonetDef{nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2,
+                       bias, netType, actFunct, outType, wInit, clip, normalize, randAct, randActR,
+                       wrange, nbins, low, high}) {}
+
+// nhiddens2 is ignored, as in the original.
+Evonet::Evonet(const EvonetDef& def) : def_(def) {
+    const int nnetworks = def.nnetworks, heterogeneous = def.heterogeneous, ninputs = def.ninputs,
+              nhiddens = def.nhiddens, noutputs = def.noutputs, bias = def.bias,
+              netType = def.netType, actFunct = def.actFunct, outType = def.outType,
+              wInit = def.wInit, clip = def.clip, normalize = def.normalize,
+              randAct = def.randAct, nbins = def.nbins;
+    int nlayers = def.nlayers;
+    const double randActR = def.randActR, wrange = def.wrange, low = def.low, high = def.high;
     if (nnetworks < 1) throw std::invalid_argument("nnetworks must be >= 1");
     if (ninputs < 1) throw std::invalid_argument("ninputs must be >= 1");
     if (noutputs < 1) throw std::invalid_argument("noutputs must be >= 1");
@@ -336,8 +348,9 @@ EVO_INLINE void Evonet::writeActions(const double* p, const double* a, float* y)
     }
 }
 
-EVO_INLINE void Evonet::updateAll() {
+EVO_INLINE void Evonet::updateAll(const uint8_t* active) {
     for (int n = 0; n < nnets_; ++n) {
+        if (active && !active[n]) continue;
         const double* p = genotype_ + (hetero_ ? static_cast<long>(n) * nsingle_ : 0);
         float* x = input_ + static_cast<long>(n) * nin_;
         double* a = act_ + static_cast<long>(n) * nneur_;
@@ -352,19 +365,26 @@ EVO_INLINE void Evonet::updateAll() {
     }
 }
 
-void Evonet::updateAllPortable() { updateAll(); }
+void Evonet::updateAllPortable(const uint8_t* active) { updateAll(active); }
 
 #if EVONET_HAVE_AVX2_BUILD
-__attribute__((target("avx2"))) void Evonet::updateAllAvx2() { updateAll(); }
+__attribute__((target("avx2"))) void Evonet::updateAllAvx2(const uint8_t* active) { updateAll(active); }
 #else
-void Evonet::updateAllAvx2() { updateAll(); }
+void Evonet::updateAllAvx2(const uint8_t* active) { updateAll(active); }
 #endif
 
 void Evonet::updateNet() {
     if (!genotype_ || !input_ || !output_)
         throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
-    if (useAvx2_) updateAllAvx2();
-    else updateAllPortable();
+    if (useAvx2_) updateAllAvx2(nullptr);
+    else updateAllPortable(nullptr);
+}
+
+void Evonet::updateActive(const uint8_t* active) {
+    if (!genotype_ || !input_ || !output_)
+        throw std::logic_error("updateNet: genotype, input and output buffers must be registered");
+    if (useAvx2_) updateAllAvx2(active);
+    else updateAllPortable(active);
 }
 
 void Evonet::normphase(int phase) { normphase_ = phase == 1 ? 1 : 0; }

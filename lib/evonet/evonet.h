@@ -9,8 +9,37 @@
 
 namespace evo {
 
+// A network described by named fields, in the manner of Box2D's definitions: set the
+// fields that differ from the defaults, then construct Evonet(def). The fields are the
+// reference constructor's 20 arguments; the defaults are those of an experiment's
+// [POLICY] section (a feed-forward tanh network of 50 hidden units, no biases), except
+// ninputs and noutputs, which have none and must be set (>= 1).
+struct EvonetDef {
+    int nnetworks = 1;       // networks updated together (one per robot)
+    int heterogeneous = 0;   // 1: every network has its own parameters
+    int ninputs = 0;         // per network
+    int nhiddens = 50;       // per network, all hidden layers together
+    int noutputs = 0;        // actions per network
+    int nlayers = 1;         // hidden layers (feed-forward only)
+    int nhiddens2 = 0;       // ignored, as in the reference
+    int bias = 0;            // 1: hidden and output units have biases
+    int netType = 0;         // 0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM
+    int actFunct = 2;        // hidden: 0 copy, 1 logistic, 2 tanh, 3 linear, 4 binary
+    int outType = 2;         // outputs, the same codes
+    int wInit = 0;           // 0 Xavier, 1 normalised rows, 2 uniform(-wrange, wrange)
+    int clip = 0;            // 1: clip inputs to [-5, 5]
+    int normalize = 0;       // 1: normalise inputs by running statistics
+    int randAct = 0;         // action noise: 0 none, 1 Gaussian * randActR, 2 evolvable std
+    double randActR = 0.01;
+    double wrange = 1.0;
+    int nbins = 1;           // output neurons per action (argmax decoding when > 1)
+    double low = -1.0;       // action range (linear outputs are not clipped to it)
+    double high = 1.0;
+};
+
 class Evonet {
 public:
+    explicit Evonet(const EvonetDef& def);
     // Same 20 arguments, same order and meaning as the reference PyEvonet constructor.
     Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
            int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
@@ -33,6 +62,22 @@ public:
     void initWeights();
     void resetNet();
     void updateNet();
+    // updateNet for the networks n with active[n] != 0 only (nnetworks flags); the others
+    // keep their state and outputs. Episodes in lock-step mask the finished ones with it.
+    void updateActive(const uint8_t* active);
+    // the definition's fields that lock-step episodes need to know (after the range fixes)
+    bool heterogeneous() const { return hetero_ != 0; }
+    bool hasActionNoise() const { return randAct_ != 0; }
+    bool normalizes() const { return normalize_ != 0; }
+    // whether the step runs its AVX2 build (code that runs beside it may choose alike)
+    bool usesAvx2() const { return useAvx2_; }
+    // n networks like this one's (of one network) sharing its parameters
+    EvonetDef definition(int n) const {
+        EvonetDef d = def_;
+        d.nnetworks = n;
+        d.heterogeneous = 0;
+        return d;
+    }
 
     void normphase(int phase);
     void updateNormalizationVectors();
@@ -69,6 +114,7 @@ private:
     double randActR_, wrange_, low_, high_;
     std::vector<int> layers_;        // FF hidden layer sizes (one entry per layer, may be empty)
     std::string warnings_;
+    EvonetDef def_;                  // as given to the constructor
 
     // parameter layout of one network (offsets into its slice of the genotype)
     int nsingle_;                    // parameters of one network
@@ -101,10 +147,10 @@ private:
     // The step is compiled twice from the same source (evonet.cpp): a portable build and,
     // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
     bool useAvx2_ = false;
-    void updateAll();
+    void updateAll(const uint8_t* active);
     int lstmPaddedUnits() const { return (nhid_ + 3) / 4 * 4; }
-    void updateAllPortable();
-    void updateAllAvx2();
+    void updateAllPortable(const uint8_t* active);
+    void updateAllAvx2(const uint8_t* active);
 
     void buildLayout();
     void prepareInputs(float* x, double* a);

@@ -1,13 +1,23 @@
-# Cython declarations of the network library, for `net.pyx` and for other modules:
-#     from net cimport PyEvonet, Evonet
+# Cython declarations of the compiled core's network class:
+#     from evocore cimport PyEvonet, Evonet
 #     (<PyEvonet>policy_net).cnet.updateNet()
-# A module calling Evonet methods directly must also compile lib/evonet/evonet.cpp
-# (the C++ symbols live in each extension module).
+# The C++ code lives in the evocore extension alone, with hidden symbols: code that calls
+# Evonet's C++ methods belongs in the core (a .pxi included by evocore.pyx), since another
+# module would have to compile evonet.cpp again and hold a second copy of the class.
 from libc.stdint cimport uint64_t
+from libcpp cimport bool as cbool
 from libcpp.string cimport string
 
 cdef extern from "evonet.h" namespace "evo":
+    # a plain struct to Cython, so it converts to and from a dict of its fields
+    ctypedef struct EvonetDef:
+        int nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2, bias
+        int netType, actFunct, outType, wInit, clip, normalize, randAct
+        double randActR, wrange
+        int nbins
+        double low, high
     cdef cppclass Evonet:
+        Evonet(const EvonetDef& definition) except +
         Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,
                int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
                int wInit, int clip, int normalize, int randAct, double randActR,
@@ -22,6 +32,11 @@ cdef extern from "evonet.h" namespace "evo":
         void initWeights() except +
         void resetNet()
         void updateNet() except +
+        void updateActive(const unsigned char* active) except + nogil
+        cbool heterogeneous()
+        cbool hasActionNoise()
+        cbool normalizes()
+        EvonetDef definition(int n)
         void normphase(int phase)
         void updateNormalizationVectors()
         void setNormalizationVectors() except +
@@ -42,3 +57,4 @@ cdef class PyEvonet:
     # the registered NumPy arrays, kept alive while C++ points into them
     cdef object _genotype, _input, _output, _neuronact, _normalization
     cdef bint _ready      # genotype, input and output registered: updateNet may run
+    cdef dict _definition
