@@ -14,17 +14,16 @@
 #include "rng.h"
 #include "robot.h"
 #include "scene.h"
+#include "task_options.h"
 #include "task_buffers.h"
 #include "world.h"
 
 namespace evo {
 
-// What an experiment may change ([TASK] options; the defaults are the reference's task).
-struct ErDiscrimOptions {
-    double ir_noise = 0.03;             // std of the Gaussian noise added to each reading
-    IrRows ir_rows = IrRows::Original;  // how the infrared tables are read
-    bool clip_observations = false;     // clip the noisy readings to [0, 1]
-    bool clip_actions = false;          // clip the wheel commands to [low, high]
+// ErDiscrim's [TASK] options: those of every robot task and the infrared noise.
+struct ErDiscrimOptions : RobotTaskOptions {
+    double ir_noise = 0.03;          // std of the Gaussian noise added to each reading
+    bool clip_observations = false;  // clip the noisy readings to [0, 1]
 };
 
 struct ErDiscrimState {

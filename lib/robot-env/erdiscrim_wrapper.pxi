@@ -5,11 +5,9 @@
 # run_episode runs a whole episode in C++ with an evonet network. See doc/infrared.md.
 
 cdef extern from "erdiscrim.h" namespace "evo":
-    cdef cppclass ErDiscrimOptions:
+    cdef cppclass ErDiscrimOptions(RobotTaskOptions):
         double ir_noise
-        IrRows ir_rows
         cbool clip_observations
-        cbool clip_actions
     cdef cppclass ErDiscrimModel:
         double observation_low()
         double observation_high()
@@ -36,18 +34,16 @@ cdef extern from "erdiscrim.h":
     int kDiscrimRobots "evo::ErDiscrim::kRobots"
 
 
-# The [TASK] options of an experiment (name: type, default, meaning); each is an
-# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
+# ErDiscrim's [TASK] options (name: type, default, meaning); each is an attribute of
+# PyErProblem. The defaults reproduce the reference toolkit's task.
 DISCRIM_OPTIONS = {
     "ir_noise": (float, 0.03, "standard deviation of the Gaussian noise added to each infrared reading"),
-    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
-                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
     "clip_observations": (bool, False, "clip the noisy infrared readings to [0, 1]"),
-    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+    **ROBOT_TASK_OPTIONS,
 }
 
 
-cdef class ErDiscrimProblem(_ErProblemBase):
+cdef class ErDiscrimProblem(_RobotTaskBase):
     """One independent ErDiscrim task (its own description, episode state and random
     numbers; seed 0 until seed() is called). Its TASK_OPTIONS are attributes."""
     cdef ErDiscrim task
@@ -63,14 +59,6 @@ cdef class ErDiscrimProblem(_ErProblemBase):
         self.task.options().ir_noise = value
 
     @property
-    def ir_rows(self):
-        return _ir_rows_name(self.task.options().ir_rows)
-
-    @ir_rows.setter
-    def ir_rows(self, value):
-        self.task.options().ir_rows = _ir_rows(value)
-
-    @property
     def clip_observations(self):
         return self.task.options().clip_observations
 
@@ -82,13 +70,8 @@ cdef class ErDiscrimProblem(_ErProblemBase):
         """(low, high) that every observation keeps with the current options."""
         return self.task.model().observation_low(), self.task.model().observation_high()
 
-    @property
-    def clip_actions(self):
-        return self.task.options().clip_actions
-
-    @clip_actions.setter
-    def clip_actions(self, cbool value):
-        self.task.options().clip_actions = value
+    cdef RobotTaskOptions* _options(self) noexcept:
+        return &self.task.options()
 
     def __cinit__(self):
         self._buf = &self.task.buffers()

@@ -11,16 +11,14 @@
 #include "ir_model.h"
 #include "robot.h"
 #include "scene.h"
+#include "task_options.h"
 #include "task_buffers.h"
 #include "world.h"
 
 namespace evo {
 
-// What an experiment may change ([TASK] options; the defaults are the reference's task).
-struct ErPredpreyOptions {
-    IrRows ir_rows = IrRows::Original;  // how the infrared tables are read
-    bool clip_actions = false;          // clip the wheel commands to [low, high]
-};
+// ErPredprey's [TASK] options are those of every robot task.
+using ErPredpreyOptions = RobotTaskOptions;
 
 struct ErPredpreyState {
     std::vector<Robot> robots;  // predator, prey

@@ -4,14 +4,11 @@
 # length is the `maxsteps` attribute (set it from the experiment's [POLICY] maxsteps).
 
 cdef extern from "erpredprey.h" namespace "evo":
-    cdef cppclass ErPredpreyOptions:
-        IrRows ir_rows
-        cbool clip_actions
     cdef cppclass ErPredpreyState:
         vector[Robot] robots
     cdef cppclass ErPredprey:
         ErPredprey(int)
-        ErPredpreyOptions& options()
+        RobotTaskOptions& options()
         ErPredpreyState& state()
         void seed(uint64_t)
         TaskBuffers& buffers()
@@ -31,35 +28,18 @@ cdef extern from "erpredprey.h":
     int kPredpreyRobots "evo::ErPredprey::kRobots"
 
 
-# The [TASK] options of an experiment (name: type, default, meaning); each is an
-# attribute of PyErProblem. The defaults reproduce the reference toolkit's task.
-PREDPREY_OPTIONS = {
-    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
-                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
-    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
-}
+# ErPredprey's [TASK] options are those of every robot task; each is an attribute of
+# PyErProblem.
+PREDPREY_OPTIONS = dict(ROBOT_TASK_OPTIONS)
 
 
-cdef class ErPredpreyProblem(_ErProblemBase):
+cdef class ErPredpreyProblem(_RobotTaskBase):
     """One independent predator-prey task. Its reset is deterministic (no randomness).
     Its TASK_OPTIONS are attributes."""
     cdef ErPredprey* task
 
-    @property
-    def ir_rows(self):
-        return _ir_rows_name(self.task.options().ir_rows)
-
-    @ir_rows.setter
-    def ir_rows(self, value):
-        self.task.options().ir_rows = _ir_rows(value)
-
-    @property
-    def clip_actions(self):
-        return self.task.options().clip_actions
-
-    @clip_actions.setter
-    def clip_actions(self, cbool value):
-        self.task.options().clip_actions = value
+    cdef RobotTaskOptions* _options(self) noexcept:
+        return &self.task.options()
 
     def __cinit__(self, maxsteps=1000):
         self.task = new ErPredprey(1000)

@@ -74,6 +74,45 @@ def _ir_rows_name(IrRows rows):
     return "header" if rows == IrRows.Header else "original"
 
 
+cdef extern from "task_options.h" namespace "evo":
+    cdef cppclass RobotTaskOptions:
+        IrRows ir_rows
+        cbool clip_actions
+
+
+# The [TASK] options of every robot task (name: type, default, meaning); the defaults
+# reproduce the reference toolkit's tasks.
+ROBOT_TASK_OPTIONS = {
+    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+                                 "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
+    "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
+}
+
+
+cdef class _RobotTaskBase(_ErProblemBase):
+    """The options every robot task has, as attributes; a task class returns its options
+    struct from _options()."""
+
+    cdef RobotTaskOptions* _options(self) noexcept:
+        return NULL
+
+    @property
+    def ir_rows(self):
+        return _ir_rows_name(self._options().ir_rows)
+
+    @ir_rows.setter
+    def ir_rows(self, value):
+        self._options().ir_rows = _ir_rows(value)
+
+    @property
+    def clip_actions(self):
+        return self._options().clip_actions
+
+    @clip_actions.setter
+    def clip_actions(self, cbool value):
+        self._options().clip_actions = value
+
+
 cdef Model _model(name) except *:
     try:
         return _MODELS[name]
