@@ -13,6 +13,7 @@
 #include "ir_model.h"
 #include "rng.h"
 #include "robot.h"
+#include "robot_task.h"
 #include "scene.h"
 #include "task_options.h"
 #include "task_buffers.h"
@@ -65,38 +66,10 @@ struct ErDiscrimModel {
     bool render(const ErDiscrimState& s, double* dobj, int capacity_doubles) const;
 };
 
-class ErDiscrim {
+class ErDiscrim : public RobotTask<ErDiscrimModel, ErDiscrimState> {
 public:
-    static constexpr int kInputs = ErDiscrimModel::kInputs, kOutputs = ErDiscrimModel::kOutputs,
-                         kRobots = ErDiscrimModel::kRobots;
-
-    ErDiscrim() : state_(model_.new_state()) {}
-    ErDiscrimModel& model() { return model_; }
-    ErDiscrimOptions& options() { return model_.options; }
-    ErDiscrimState& state() { return state_; }
+    ErDiscrim() = default;
     void seed(uint64_t s) { state_.rng.seed(s); }
-    TaskBuffers& buffers() { return buf_; }
-
-    void reset() {
-        model_.reset(state_, buf_.obs);
-        *buf_.done = 0;
-    }
-    double step() {
-        const double reward = model_.step(state_, buf_.act, buf_.obs);
-        *buf_.done = state_.done ? 1 : 0;
-        return reward;
-    }
-    bool done() const { return state_.done; }
-    void observe() { model_.observe(state_, buf_.obs); }
-    int render_records_needed() const { return model_.render_records_needed(); }
-    bool render(double* dobj, int capacity_doubles) const {
-        return model_.render(state_, dobj, capacity_doubles);
-    }
-
-private:
-    ErDiscrimModel model_;
-    ErDiscrimState state_;
-    TaskBuffers buf_;
 };
 
 }  // namespace evo

@@ -10,6 +10,7 @@
 
 #include "ir_model.h"
 #include "robot.h"
+#include "robot_task.h"
 #include "scene.h"
 #include "task_options.h"
 #include "task_buffers.h"
@@ -50,42 +51,13 @@ private:
     void observe_robot(const ErPredpreyState& s, int i, float* out) const;
 };
 
-class ErPredprey {
+class ErPredprey : public RobotTask<ErPredpreyModel, ErPredpreyState> {
 public:
-    static constexpr int kInputs = ErPredpreyModel::kInputs,
-                         kOutputs = ErPredpreyModel::kOutputs, kRobots = ErPredpreyModel::kRobots;
-
-    explicit ErPredprey(int steps = 1000) : model_(steps), state_(model_.new_state()) {}
-    ErPredpreyModel& model() { return model_; }
-    ErPredpreyOptions& options() { return model_.options; }
-    ErPredpreyState& state() { return state_; }
+    explicit ErPredprey(int steps = 1000) : RobotTask(steps) {}
     void seed(uint64_t) {}  // the task has no randomness: reset is deterministic
-    TaskBuffers& buffers() { return buf_; }
-
     int steps() const { return model_.steps; }
     void set_steps(int n) { model_.steps = n; }
-
-    void reset() {
-        model_.reset(state_, buf_.obs);
-        *buf_.done = 0;
-    }
-    double step() {
-        const double reward = model_.step(state_, buf_.act, buf_.obs);
-        *buf_.done = state_.done ? 1 : 0;
-        return reward;
-    }
-    bool done() const { return state_.done; }
     int time() const { return state_.t; }
-    void observe() { model_.observe(state_, buf_.obs); }
-    int render_records_needed() const { return model_.render_records_needed(); }
-    bool render(double* dobj, int capacity_doubles) const {
-        return model_.render(state_, dobj, capacity_doubles);
-    }
-
-private:
-    ErPredpreyModel model_;
-    ErPredpreyState state_;
-    TaskBuffers buf_;
 };
 
 }  // namespace evo
