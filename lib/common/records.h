@@ -1,4 +1,4 @@
-// Display records for the drawing code (bin/renderWorld.py): 10 doubles each, in pixels,
+// Display records for the drawing code (evorobotpy.renderworld): 10 doubles each, in pixels,
 // the list ended by a record of type 0. Layout: [type, a, b, c, d, red, green, blue, e, f]
 // with type 1 robot (x, y, radius, -, colour, heading point), 2 line (x, y, x2, y2),
 // 3 circle (x, y, radius), 4 rectangle (x, y, x2, y2). Every task writes through this one

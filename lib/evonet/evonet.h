@@ -1,5 +1,5 @@
 // Evonet: one or more neural-network policies of identical topology, updated step by step.
-// PUBLIC INTERFACE FIXED (other modules compile against it); private members are free.
+// The task modules and the guide's code call its public methods; the private layout may change.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -124,7 +124,7 @@ private:
         int offset, rows, rowLen;
         double xavierStd;            // winit 0 standard deviation
     };
-    std::vector<Block> blocks_;      // table order of spec section 3
+    std::vector<Block> blocks_;      // in genotype order (doc/evonet.md, parameter layout)
     int offLogstd_;                  // first log-std (randAct 2)
 
     // buffers registered by the caller

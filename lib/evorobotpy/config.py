@@ -14,7 +14,7 @@ import os
 from evorobotpy.errors import UsageError
 
 
-TYPE_NAMES = {int: "integer", float: "number", str: "text"}
+TYPE_NAMES = {int: "integer", float: "number", str: "text", bool: "0 or 1"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,6 +37,8 @@ class Option:
             return "(empty)"
         if self.type is float:
             return f"{self.default:g}"
+        if self.type is bool:
+            return str(int(self.default))
         return str(self.default)
 
 
@@ -97,8 +99,21 @@ def describe_options() -> str:
     for section, options in SECTIONS.items():
         lines.append(f"[{section}]")
         lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
-    lines.append("[TASK]  options of the Er tasks, passed to them as written")
+    for task, options in task_options().items():
+        lines.append(f"[TASK] of {task}")
+        lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
+    lines.append("[TASK] of any other environment: none")
     return "\n".join(lines)
+
+
+def task_options() -> dict:
+    """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables."""
+    import importlib
+    tables = {}
+    for task in ("ErDiscrim", "ErPredprey"):
+        table = importlib.import_module(task).TASK_OPTIONS
+        tables[task] = [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
+    return tables
 
 
 def _attr(name):
