@@ -23,7 +23,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xpendulum", "pendulum.ini", 1, None),
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
-    ("xdiscrim", "ErDiscrim.ini", 1, None),
+    *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
     ("xhopper", "hopper.ini", 1, 1244.44),
     ("xhalfcheetah", "halfcheetah.ini", 1, 63.39),
     ("xant", "ant.ini", 1, 20.10),
