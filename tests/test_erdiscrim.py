@@ -209,8 +209,9 @@ def test_render_records():
     env.copyDobj(dobj)
     env.reset()
     env.render()
-    rec = dobj[:70].reshape(7, 10)
-    assert list(rec[:, 0]) == [2, 2, 2, 2, 3, 1, 0]
+    rec = dobj[:160].reshape(16, 10)
+    assert list(rec[:, 0]) == [2, 2, 2, 2, 3, 1] + [5] * 8 + [6, 0]   # shapes, rays, scale
+    assert list(rec[14, 1:3]) == [1, 0]                               # 1 px per mm
     assert list(rec[0, 1:5]) == [0, 0, 400, 0]           # bottom wall, 1 px per mm
     cx, cy, cr = env.cylinder()
     assert list(rec[4, 1:4]) == [cx, cy, cr]

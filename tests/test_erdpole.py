@@ -310,9 +310,10 @@ def test_render_records_by_hand():
     task.set_state([1.0, 0.0, th1, 0.0, th2, 0.0])
     task.render()
     rec = dobj[:100].reshape(10, 10)
-    types = rec[:9, 0]
-    assert list(types) == [2, 2, 2, 4, 3, 3, 2, 2, 0]
-    assert np.all(dobj[90:] == -7.0)           # nothing written past the end record
+    types = rec[:, 0]
+    assert list(types) == [2, 2, 2, 4, 3, 3, 2, 2, 6, 0]     # shapes, the scale, the end
+    assert rec[8, 1] == pytest.approx(0.05) and rec[8, 2] == 1   # 50 px/m, in metres
+    assert np.all(dobj[100:] == -7.0)          # nothing written past the end record
     # track from -2.4 m to 2.4 m at 50 px/m around x = 200 px
     assert rec[0, 1] == 80.0 and rec[0, 3] == 320.0 and rec[0, 2] == rec[0, 4]
     # cart centred at 200 + 50 * 1.0 = 250 px

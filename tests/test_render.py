@@ -210,3 +210,94 @@ def test_window_shows_the_canvas_under_xvfb(xvfb_display):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "window-ok" in proc.stdout
+
+
+# --- what the robot tasks write: rays, scale, and buffers sized as before ---------------
+
+def discrim_task(dobj_doubles=1000):
+    import ErDiscrim
+    task = ErDiscrim.PyErProblem()
+    buffers = (np.zeros(8, np.float32), np.zeros(2, np.float32), np.zeros(1, np.int32),
+               np.zeros(dobj_doubles))
+    task.copyObs(buffers[0]), task.copyAct(buffers[1]), task.copyDone(buffers[2])
+    task.copyDobj(buffers[3])
+    task.seed(1)
+    task.reset()
+    task.render()
+    return task, buffers
+
+
+def records_of(dobj, kind):
+    return [rec for rec in rw.world_records(dobj) if int(rec[0]) == kind]
+
+
+def arena_walls(dobj):
+    walls = np.array(records_of(dobj, 2))[:, 1:5]
+    return walls[:, [0, 2]].min(), walls[:, [1, 3]].min(), walls[:, [0, 2]].max(), walls[:, [1, 3]].max()
+
+
+def test_discrim_writes_eight_rays_with_the_noise_free_readings():
+    task, (obs, _, _, dobj) = discrim_task()
+    task.ir_noise = 0.0
+    xmin, ymin, xmax, ymax = arena_walls(dobj)
+    task.set_pose(xmin + 40, (ymin + ymax) / 2, np.pi)            # facing the left wall
+    task.step()                                                    # obs: the readings there
+    task.render()
+    rays = records_of(dobj, 5)
+    assert len(rays) == 8 and len(records_of(dobj, 6)) == 1
+    x, y, _ = task.pose()
+    assert np.allclose(sorted(rec[8] for rec in rays), sorted(obs), atol=1e-6)
+    for rec in rays:       # from the body (radius 27.5 mm at 1 px/mm) outwards
+        assert np.hypot(rec[1] - x, rec[2] - y) == pytest.approx(27.5)
+        assert np.hypot(rec[3] - x, rec[4] - y) > 27.5
+
+
+def test_predprey_writes_the_rays_of_both_robots():
+    import ErPredprey
+    task = ErPredprey.PyErProblem(100)
+    obs, act, done = np.zeros(48, np.float32), np.zeros(4, np.float32), np.zeros(1, np.int32)
+    dobj = np.zeros(1000)
+    task.copyObs(obs), task.copyAct(act), task.copyDone(done), task.copyDobj(dobj)
+    task.reset()
+    task.render()
+    rays = records_of(dobj, 5)
+    assert len(rays) == 16 and len(records_of(dobj, 6)) == 1
+    assert np.allclose([rec[8] for rec in rays[:8]], obs[:8], atol=1e-6)
+    assert np.allclose([rec[8] for rec in rays[8:]], obs[24:32], atol=1e-6)
+
+
+def test_buffers_sized_for_the_shapes_get_the_shapes_alone():
+    full_task, (_, _, _, full) = discrim_task()
+    full_task.render()
+    shapes = [rec for rec in rw.world_records(full) if rec[0] <= 4]
+    small_task, (_, _, _, small) = discrim_task(10 * (len(shapes) + 1))
+    small_task.render()
+    assert np.array_equal(np.array(rw.world_records(small)), np.array(shapes))
+    assert small[-10] == 0                                          # and the end record
+
+
+def test_rendering_changes_no_episode():
+    def episode(render):
+        task, (obs, act, _, _) = discrim_task()
+        seen = []
+        for k in range(30):
+            act[:] = (np.sin(k), np.cos(k))
+            if render:
+                task.render()
+            seen.append((task.step(), *obs, *task.pose()))
+        return np.array(seen)
+    assert np.array_equal(episode(True), episode(False))
+
+
+def test_dpole_writes_its_scale_in_metres():
+    import ErDpole
+    task = ErDpole.PyErProblem()
+    for reg, arr in ((task.copyObs, np.zeros(3, np.float32)), (task.copyAct, np.zeros(1, np.float32)),
+                     (task.copyDone, np.zeros(1, np.int32))):
+        reg(arr)
+    dobj = np.zeros(1000)
+    task.copyDobj(dobj)
+    task.set_state([0, 0, 0, 0, 0, 0])
+    task.render()
+    scale = records_of(dobj, 6)                    # 50 px per metre, labelled in metres
+    assert len(scale) == 1 and scale[0][1] == pytest.approx(0.05) and scale[0][2] == 1

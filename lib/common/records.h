@@ -1,8 +1,11 @@
 // Display records for the drawing code (evorobotpy.renderworld): 10 doubles each, in pixels,
 // the list ended by a record of type 0. Layout: [type, a, b, c, d, red, green, blue, e, f]
 // with type 1 robot (x, y, radius, -, colour, heading point), 2 line (x, y, x2, y2),
-// 3 circle (x, y, radius), 4 rectangle (x, y, x2, y2). Every task writes through this one
-// writer, which never writes past the buffer it was given.
+// 3 circle (x, y, radius), 4 rectangle (x, y, x2, y2), 5 infrared ray (sensor x, y, ray end
+// x2, y2, colour, e = activation in [0, 1]), 6 scale (a = pixels per mm, b = 1 to label it in
+// metres, 0 in millimetres). Types 5 and 6 came later and are written only when the buffer
+// has room for all of them: a buffer sized for the shapes gets the shapes alone, as before.
+// Every task writes through this one writer, which never writes past the buffer it was given.
 #pragma once
 
 namespace evo {
@@ -30,6 +33,14 @@ public:
         }
         if (count_ >= 0) put(0, 0, 0, 0, 0, 0, 0, 0);
         return !overflow_;
+    }
+
+    // True when n more records fit and the terminator still does.
+    bool has_room(int n) const { return count_ + n + 1 <= capacity_; }
+
+    // How many pixels a millimetre is, for the drawing's scale bar.
+    void scale(double pixels_per_mm, bool in_metres) {
+        put(6, pixels_per_mm, in_metres ? 1.0 : 0.0, 0, 0, 0, 0, 0);
     }
 
 private:

@@ -269,6 +269,7 @@ bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {
         w.put(2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
               colours[i][0], colours[i][1], colours[i][2]);
     }
+    if (w.has_room(1)) w.scale(kPixelsPerMetre / 1000.0, true);
     return w.finish();
 }
 

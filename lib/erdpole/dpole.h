@@ -52,7 +52,7 @@ struct DpoleState {
 struct DpoleTask {
     static constexpr double kPixelsPerMetre = 50.0;
     // Records written by render(): 8 drawing records and the closing type-0 record.
-    static constexpr int render_records = 9;
+    static constexpr int render_records = 9;  // 8 shapes and the end (the scale when room)
 
     // A start state from `rng` (6 uniform draws), as reset draws it.
     static void draw_start(Rng& rng, std::array<double, DpoleModel::state_size>& x);

@@ -54,7 +54,8 @@ cdef class ErDpoleProblem(_ErProblemBase):
     int32 done flag (1) with copyObs/copyAct/copyDone, then reset() and step(), or run a
     whole episode with run_episode(net, maxsteps). render() writes 10-double drawing
     records (track, end stops, cart, wheels, poles; pixels, 50 px/m, centre x = 200 px;
-    colours RGB in [0, 1]) into the copyDobj buffer, closed by a type-0 record."""
+    colours RGB in [0, 1]) into the copyDobj buffer, then, when the buffer has room, a
+    type-6 scale record (0.05 px/mm, labelled in metres), closed by a type-0 record."""
     cdef Dpole* task
     cdef Evonet* _lockstep_nets         # networks for lock-step episodes, built on first use
     cdef object _lockstep_owner         # the PyEvonet they copy

@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 
+#include "ir_model.h"
 #include "records.h"
 #include "robot.h"
 #include "scene.h"
@@ -26,7 +27,24 @@ inline void draw_scene(RecordWriter& w, const Scene& scene, double scale) {
     scene.for_each([&](int, const Object& o) { draw_object(w, o, scale); });
 }
 
+// One ray per infrared sensor, from the body outwards in the sensor's direction as far as
+// the tables reach, carrying the sensor's activation (drawn shaded by it).
+inline void draw_ir_rays(RecordWriter& w, const Robot& r, const double activation[8], double scale) {
+    const IrRobotConstants& c = ir_constants(r.model);
+    const double reach = r.radius + c.rows.initdist + c.rows.ndist * c.rows.interval;
+    for (int k = 0; k < 8; ++k) {
+        const double a = r.theta + c.sensor_angle[k];
+        const double ca = std::cos(a), sa = std::sin(a);
+        w.put(5, (r.x + r.radius * ca) * scale, (r.y + r.radius * sa) * scale,
+              (r.x + reach * ca) * scale, (r.y + reach * sa) * scale, 0.9, 0.5, 0.0,
+              activation[k]);
+    }
+}
+
 // records (terminator included) a buffer must hold to draw a scene and its robots
 inline int records_needed(const Scene& scene, int nrobots) { return scene.size() + nrobots + 1; }
+
+// records the rays of nrobots robots and the scale add when the buffer has room for them
+inline int explanation_records(int nrobots) { return 8 * nrobots + 1; }
 
 }  // namespace evo
