@@ -233,21 +233,24 @@ def test_rgb_array_frames_show_the_tasks():
     env.reset(seed=1)
     frame = env.render()
     assert frame.shape == (510, 610, 3) and frame.dtype == np.uint8
+    view = env._canvas.view                                        # records (mm) -> frame
     cx, cy, _ = env.cylinder()
     x, y, theta = env.robot_pose()
-    assert pixel(frame, cx, cy) != (255, 255, 255)                 # the cylinder's disk
+    assert pixel(frame, *view.point(cx, cy)) != (255, 255, 255)    # the cylinder's disk
     c, s = np.cos(theta), np.sin(theta)
-    assert pixel(frame, x - 13 * c, y - 13 * s) == (255, 255, 255)   # inside the ring, behind
-    assert drawn_near(frame, x + 13 * c, y + 13 * s, (255, 0, 0))     # the red heading line
-    assert drawn_near(frame, x - 27.5 * c, y - 27.5 * s, (255, 0, 0))  # the red ring
+    assert pixel(frame, *view.point(x - 13 * c, y - 13 * s)) == (255, 255, 255)  # inside, behind
+    assert drawn_near(frame, *view.point(x + 13 * c, y + 13 * s), (255, 0, 0))   # heading line
+    assert drawn_near(frame, *view.point(x - 27.5 * c, y - 27.5 * s), (255, 0, 0))  # the ring
 
     dpole = ErDpoleEnv(render_mode="rgb_array")
     dpole.reset(seed=0)
     dpole.task.set_state([1.0, 0, 0, 0, 0, 0])
     frame = dpole.render()
-    cart = pixel(frame, 200 + 50 * 1.0, 108)                       # 50 px/m, track at 100 px
+    view = dpole._canvas.view
+    cart = pixel(frame, *view.point(200 + 50 * 1.0, 108))          # 50 px/m, track at 100 px
     assert cart == (51, 76, 204)                                   # the cart's blue
-    assert pixel(frame, 200, 108) == (255, 255, 255)
+    assert pixel(frame, *view.point(200, 108)) == (255, 255, 255)
+    assert dpole._canvas.scale_bar is not None                     # in metres
 
 
 def test_render_without_mode_warns_and_returns_none():

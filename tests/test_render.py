@@ -42,6 +42,17 @@ def known_frame(info=""):
                                   nact=[0.5, 0.5, 0.5, 0.5])
 
 
+def drawn_at_own_coordinates(objs):
+    canvas = rw.Canvas()
+    canvas.draw_objects(rw.world_records(objs))
+    return canvas.frame
+
+
+def ink(region):
+    """True where a pixel is not the white background."""
+    return (region != 255).any(axis=2)
+
+
 def test_canvas_size_and_background():
     frame = rw.Canvas().draw_scene()
     assert frame.shape == (510, 610, 3) and frame.dtype == np.uint8
@@ -49,7 +60,7 @@ def test_canvas_size_and_background():
 
 
 def test_world_objects_at_hand_computed_pixels():
-    f = known_frame()
+    f = drawn_at_own_coordinates(known_objects())
     # robot ring: radius 20 around (100, 200); inside stays white
     assert px(f, 100, 219) == RED            # top of the ring (centre 100.5, 219.5)
     assert px(f, 80, 200) == RED             # left of the ring
@@ -69,31 +80,79 @@ def test_world_objects_at_hand_computed_pixels():
     assert px(f, 300, 300) == WHITE
 
 
+def test_the_world_fills_the_world_area():
+    canvas = rw.Canvas()
+    f = canvas.draw_scene(known_objects())
+    # shapes span x 20..510, y 20..310: zoom min(590 / 490, 330 / 290), centred in WORLD_BOX
+    zoom = min(590 / 490, 330 / 290)
+    assert canvas.view.zoom == pytest.approx(zoom)
+    xmin, ymin, xmax, ymax = rw.WORLD_BOX
+    rows, cols = np.nonzero(ink(f[H - int(ymax):H - int(ymin), int(xmin):int(xmax)]))
+    assert rows.max() - rows.min() + 1 >= 0.98 * (ymax - ymin)      # height is the binding side
+    assert cols.max() - cols.min() + 1 >= 0.98 * 490 * zoom
+    # the blue disk's centre lands where the mapping puts it
+    x, y = canvas.view.point(500, 300)
+    assert px(f, int(x), int(y)) == BLUE
+
+
 def test_bars_at_hand_computed_pixels():
     f = known_frame()
-    # 3 observation/action bars: width clip(400/3, 1, 20) = 20, 1 px gap, base y = 450
-    assert px(f, 10, 460) == RED and px(f, 10, 469) == RED and px(f, 10, 471) == WHITE
-    assert px(f, 19, 460) == WHITE                       # the gap between bars
-    assert px(f, 30, 445) == RED and px(f, 30, 455) == WHITE and px(f, 30, 439) == WHITE
-    assert px(f, 50, 452) == BLUE and px(f, 50, 456) == WHITE
-    # 4 activation bars of 0.5 at y = 425 (world present): 10 px high, 20 px wide
-    assert px(f, 10, 430) == GREY and px(f, 70, 434) == GREY and px(f, 90, 430) == WHITE
-    assert px(f, 10, 436) == WHITE
-    # no world objects: activations drop to y = 350
-    g = rw.Canvas().draw_scene(None, "", None, None, [1.0])
-    assert px(g, 10, 360) == GREY and px(g, 10, 435) == WHITE
+    # 2 observation bars of width clip(510 / 2, 1, 20) = 20 from x = 90, baseline 450,
+    # 15 px per unit
+    assert px(f, 100, 460) == RED and px(f, 100, 464) == RED and px(f, 100, 466) == WHITE
+    assert px(f, 109, 460) == WHITE                      # the gap between bars
+    assert px(f, 120, 445) == RED and px(f, 120, 441) == WHITE
+    assert px(f, 300, 449) == GREY                       # the zero line
+    # the action 0.25 at baseline 380: 3.75 px high
+    assert px(f, 100, 382) == BLUE and px(f, 100, 385) == WHITE
+    # 4 hidden bars of 0.5 at baseline 415: 7.5 px high
+    assert px(f, 100, 420) == GREY and px(f, 160, 420) == GREY and px(f, 100, 424) == WHITE
+    assert px(f, 200, 420) == WHITE
+    # values beyond +-1 are drawn at +-1 so rows do not overlap
+    g = rw.Canvas().draw_scene(None, "", [5.0], None, None)
+    assert px(g, 100, 464) == RED and px(g, 100, 466) == WHITE
 
 
-def test_info_text_is_drawn_near_the_top():
-    f = known_frame("Trial 1 Fit 12.0")
-    strip = f[H - 500:H - 485, 0:150]
+def test_each_bar_row_is_labelled():
+    f = known_frame()
+    for _, y in rw.BAR_ROWS:
+        label = f[H - int(y) - 12:H - int(y) + 6, 0:int(rw.BARS_X) - 4]
+        assert ink(label).sum() > 20
+    # a group not given has neither bars nor label
+    g = rw.Canvas().draw_scene(None, "", [0.5], None, None)
+    _, hidden_y = rw.BAR_ROWS[1]
+    assert not ink(g[H - int(hidden_y) - 12:H - int(hidden_y) + 6]).any()
+
+
+def test_info_line_holds_trial_step_and_fitness():
+    assert rw.info_line("go", trial=2, step=17, fitness=3.14159) == \
+        "trial 2   step 17   fitness 3.14   go"
+    assert rw.info_line("") == ""
+    f = rw.Canvas().draw_scene(known_objects(), trial=1, step=5, fitness=12.0)
+    strip = f[H - 500:H - 485, 0:200]
     assert (strip.sum(axis=2) < 200).any()               # dark text pixels
-    plain = known_frame()
-    assert np.array_equal(np.delete(f, np.s_[H - 505:H - 480], axis=0),
-                          np.delete(plain, np.s_[H - 505:H - 480], axis=0))
+    plain = rw.Canvas().draw_scene(known_objects())
+    top_line = np.s_[H - 505:H - 480]                      # the text changes nothing else
+    assert np.array_equal(np.delete(f, top_line, axis=0), np.delete(plain, top_line, axis=0))
+    assert not np.array_equal(f, plain)
 
 
-def test_dpole_scene():
+def test_ray_is_shaded_by_its_activation():
+    assert rw.ray_colour(record(5, 0, 0, 0, 0, 1, 0, 0, 0.0)) == rw.RAY_IDLE
+    assert rw.ray_colour(record(5, 0, 0, 0, 0, 1, 0, 0, 1.0)) == RED
+    assert rw.ray_colour(record(5, 0, 0, 0, 0, 1, 0, 0, 7.0)) == RED          # clipped
+    f = drawn_at_own_coordinates(np.array(record(5, 10, 100, 200, 100, 1, 0, 0, 0.5)))
+    assert px(f, 100, 100) == (240, 112, 112) and px(f, 220, 100) == WHITE
+
+
+def test_round_scale_lengths():
+    assert [rw.round_length(v) for v in (1.0, 1.9, 4.99, 7.0, 120.0, 0.03)] == \
+        [1.0, 1.0, 2.0, 5.0, 100.0, 0.02]
+    assert rw.scale_label(100, False) == "100 mm" and rw.scale_label(500, True) == "0.5 m"
+
+
+def upright_dpole_records():
+    """The records of ErDpole at rest in the middle of its track."""
     import ErDpole
     task = ErDpole.PyErProblem()
     for reg, arr in ((task.copyObs, np.zeros(3, np.float32)), (task.copyAct, np.zeros(1, np.float32)),
@@ -103,7 +162,12 @@ def test_dpole_scene():
     task.copyDobj(dobj)
     task.set_state([0, 0, 0, 0, 0, 0])
     task.render()
-    f = rw.Canvas().draw_scene(dobj, "", None, None, None)
+    return dobj
+
+
+def test_dpole_scene():
+    dobj = upright_dpole_records()
+    f = drawn_at_own_coordinates(dobj)
     # cart body centred at x = 200 px, spanning y 103..113; colour (0.2, 0.3, 0.8)
     assert px(f, 200, 108) == (51, 76, 204)
     # upright long pole (red) above the cart up to y = 113 + 50
@@ -125,8 +189,11 @@ def test_png_and_gif_round_trip(tmp_path):
     rec.close()
     back = iio.imread(gif, index=None)
     assert back.shape[0] == 3
-    assert tuple(back[1][H - 1 - 455, 10][:3]) == RED     # the 0.5 observation bar
-    assert tuple(back[0][H - 1 - 300, 500][:3]) == BLUE
+    assert tuple(back[1][H - 1 - 455, 100][:3]) == RED    # the 0.5 observation bar
+    canvas = rw.Canvas()
+    canvas.draw_scene(known_objects())
+    x, y = canvas.view.point(500, 300)                     # the blue disk's centre
+    assert tuple(back[0][H - 1 - int(y), int(x)][:3]) == BLUE
 
 
 def test_recorder_keeps_every_kth_frame(tmp_path):
@@ -173,9 +240,7 @@ WINDOW_SCRIPT = textwrap.dedent("""
     pixels = renderer.window.read_pixels(renderer.last_frame)
     assert pixels.shape == (510, 610, 3), pixels.shape
     H = 510
-    assert tuple(pixels[H - 1 - 300, 500]) == (0, 0, 255), pixels[H - 1 - 300, 500]
-    assert tuple(pixels[H - 1 - 219, 100]) == (255, 0, 0)
-    assert tuple(pixels[H - 1 - 460, 10]) == (255, 0, 0)
+    assert tuple(pixels[H - 1 - 460, 100]) == (255, 0, 0)
     assert np.array_equal(pixels, known_frame()), int((pixels != known_frame()).sum())
     renderer.close()
     print("window-ok")
@@ -252,6 +317,52 @@ def test_discrim_writes_eight_rays_with_the_noise_free_readings():
         assert np.hypot(rec[3] - x, rec[4] - y) > 27.5
 
 
+def test_a_ray_is_darker_when_a_wall_is_close():
+    task, (_, _, _, dobj) = discrim_task()
+    task.ir_noise = 0.0
+    xmin, ymin, xmax, ymax = arena_walls(dobj)
+    cy = (ymin + ymax) / 2
+    task.set_cylinder(xmax - 60, ymax - 60)                        # out of the way
+
+    def front_ray_brightness(gap):
+        task.set_pose(xmin + 27.5 + gap, cy, np.pi)                # facing the left wall
+        task.render()
+        canvas = rw.Canvas()
+        frame = canvas.draw_scene(dobj)
+        front = min(records_of(dobj, 5), key=lambda rec: rec[3])   # reaching farthest left
+        tip = canvas.view.point(front[1] + 0.8 * (front[3] - front[1]),
+                                front[2] + 0.8 * (front[4] - front[2]))
+        near = frame[H - 1 - int(tip[1]) - 1:H - int(tip[1]) + 1, int(tip[0]) - 1:int(tip[0]) + 2]
+        return front[8], int(near.astype(int).sum(axis=2).min())
+
+    close_activation, close_ink = front_ray_brightness(5.0)
+    far_activation, far_ink = front_ray_brightness(300.0)
+    assert close_activation > 0.5 and far_activation == 0.0
+    assert close_ink < far_ink and far_ink == sum(rw.RAY_IDLE)
+
+
+def test_discrim_frame_fills_and_its_scale_bar_measures_millimetres():
+    task, (_, _, _, dobj) = discrim_task()
+    task.render()
+    canvas = rw.Canvas()
+    frame = canvas.draw_scene(dobj)
+    xmin, ymin, xmax, ymax = arena_walls(dobj)                     # mm (1 px per mm)
+    wall_colour = rw.record_colour(records_of(dobj, 2)[0])
+    rows, cols = np.nonzero(np.all(frame == wall_colour, axis=2))
+    box = rw.WORLD_BOX
+    assert rows.max() - rows.min() + 1 >= 0.95 * (box[3] - box[1])  # the arena spans the height
+    frame_px_per_mm = (cols.max() - cols.min()) / (xmax - xmin)
+    mm, _ = canvas.scale_bar
+    x0, y0 = rw.SCALE_BAR_POS
+    bar_row = frame[H - 1 - int(y0 + 1), :]
+    black = np.nonzero(np.all(bar_row == 0, axis=1))[0]
+    run = black[black < x0 + 200]
+    measured = run.max() - run.min() + 1
+    assert measured == pytest.approx(mm * frame_px_per_mm, abs=2.0)
+    label = frame[H - int(y0) - 12:H - int(y0) + 2, int(run.max()) + 4:int(run.max()) + 60]
+    assert ink(label).sum() > 20                                   # "100 mm"
+
+
 def test_predprey_writes_the_rays_of_both_robots():
     import ErPredprey
     task = ErPredprey.PyErProblem(100)
@@ -289,15 +400,18 @@ def test_rendering_changes_no_episode():
     assert np.array_equal(episode(True), episode(False))
 
 
+def test_policy_hidden_activations_leave_out_inputs_and_outputs():
+    from evorobotpy import config, problems
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    policy = problems.make_policy(config.load(os.path.join(root, "xdiscrim", "ErDiscrim.ini")))
+    nhiddens = policy.net.nneurons() - policy.ninputs - policy.noutputs
+    assert nhiddens == 10                                      # [POLICY] nhiddens
+    policy.nact[:] = np.arange(policy.nact.size)
+    assert np.array_equal(policy.hidden_activations(),
+                          np.arange(policy.ninputs, policy.ninputs + nhiddens))
+
+
 def test_dpole_writes_its_scale_in_metres():
-    import ErDpole
-    task = ErDpole.PyErProblem()
-    for reg, arr in ((task.copyObs, np.zeros(3, np.float32)), (task.copyAct, np.zeros(1, np.float32)),
-                     (task.copyDone, np.zeros(1, np.int32))):
-        reg(arr)
-    dobj = np.zeros(1000)
-    task.copyDobj(dobj)
-    task.set_state([0, 0, 0, 0, 0, 0])
-    task.render()
+    dobj = upright_dpole_records()
     scale = records_of(dobj, 6)                    # 50 px per metre, labelled in metres
     assert len(scale) == 1 and scale[0][1] == pytest.approx(0.05) and scale[0][2] == 1

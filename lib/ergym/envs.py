@@ -14,8 +14,9 @@ seed and actions give the same episode.
 
 Rendering uses the toolkit's drawing code (evorobotpy.renderworld, loaded by
 `ergym._renderworld`): "rgb_array" returns the frame of renderWorld's Canvas (the
-task's drawing records plus bars for the observation, in red, and the last action,
-in blue); "human" shows the same frames in a pyglet window, paced at
+task's drawing records scaled to fill the frame, with the infrared rays, a scale bar,
+labelled bars for the observation, in red, and the last action, in blue, and the step
+and return); "human" shows the same frames in a pyglet window, paced at
 `metadata["render_fps"]`.
 """
 import time
@@ -122,9 +123,9 @@ class ErTaskEnv(gym.Env):
         if self._canvas is None:
             self._canvas = self._renderworld.Canvas()
         self.task.render()
-        info = f"{self.spec.id if self.spec else type(self).__name__}  step {self._steps}  " \
-               f"return {self._return:.0f}"
-        return self._canvas.draw_scene(self._dobj, info, ob=self._obs, ac=self._act)
+        name = self.spec.id if self.spec else type(self).__name__
+        return self._canvas.draw_scene(self._dobj, name, ob=self._obs, ac=self._act,
+                                       step=self._steps, fitness=self._return)
 
     def _show(self, frame):
         if self._window is None:

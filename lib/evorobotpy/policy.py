@@ -33,6 +33,7 @@ class Policy:
         self.ob = np.zeros(ninputs * nrobots, dtype=np.float32)
         self.ac = np.zeros(noutputs * nrobots, dtype=np.float32)
         self.nact = np.zeros(self.net.nneurons() * nrobots, dtype=np.float64)   # activations
+        self.output_neurons = noutputs * max(1, p.nbins)
         self.normvector = np.zeros(2 * ninputs, dtype=np.float64)
         self.net.copyGenotype(self.params)
         self.net.copyInput(self.ob)
@@ -42,6 +43,12 @@ class Policy:
             self.net.copyNormalization(self.normvector)
         self.collected_stats = None
         self.reset_normalization()
+
+    def hidden_activations(self) -> np.ndarray:
+        """Every robot's hidden neurons' activations (a network's neurons run inputs,
+        hidden, outputs), for the drawing's hidden bars."""
+        per_robot = self.nact.reshape(self.nrobots, -1)
+        return per_robot[:, self.ninputs:per_robot.shape[1] - self.output_neurons].reshape(-1)
 
     def describe(self) -> str:
         return (f"{self.net.description()}\nEvaluation: Episodes {self.ntrials} "

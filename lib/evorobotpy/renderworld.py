@@ -1,5 +1,7 @@
-"""Draws the world of an Er task: the objects it writes with render(), then bars for the
-observations, actions and neuron activations, and an info line.
+"""Draws the world of an Er task so that it explains itself: the arena scaled to fill the
+frame, each infrared sensor's ray shaded by its activation, labelled bars for the
+observation, hidden and action values, a scale bar in millimetres (metres for ErDpole), and
+the trial, step and fitness.
 
 One drawing code for every output: `Canvas.draw_scene` rasterises the scene into an RGB
 NumPy array (pure NumPy, no display needed). A pyglet window, opened lazily when a display
@@ -7,16 +9,20 @@ exists, only shows those frames; `FrameRecorder` writes them to a GIF or MP4 and
 `save_png` writes a single one.
 
 Display records (float64, 10 per object, list ends at the first record with type <= 0),
-coordinates in pixels with y up, colours RGB in [0, 1]:
+coordinates in pixels with y up, colours RGB in [0, 1] (lib/common/records.h):
   1 robot     x, y, radius, -, r, g, b, heading-end x, heading-end y  (ring + heading line)
   2 line      x1, y1, x2, y2, r, g, b
   3 disk      x, y, radius, -, r, g, b
   4 rectangle x1, y1, x2, y2 (opposite corners), r, g, b
+  5 ray       sensor x, y, ray-end x, y, r, g, b, activation in [0, 1]
+  6 scale     pixels per mm, 1 to label in metres (0: millimetres)
+Shapes (1-4) are mapped into the world area of the frame as one block, keeping their
+proportions; `Canvas.draw_objects` draws records at their own coordinates.
 
-Usage: `update(objs, info, ob, ac, nact)` after each step (the window opens on the first
-call when a display exists). Headless, record instead: `configure(window=False,
-record="episode.gif")` before the episode, `close()` after it to write the file;
-`save_png(last_frame(), "frame.png")` keeps one frame.
+Usage: `update(objs, info, ob, ac, nact, trial=, step=, fitness=)` after each step (the
+window opens on the first call when a display exists). Headless, record instead:
+`configure(window=False, record="episode.gif")` before the episode, `close()` after it to
+write the file; `save_png(last_frame(), "frame.png")` keeps one frame.
 """
 import importlib.util
 import os
@@ -27,12 +33,17 @@ from evorobotpy import display
 
 WIDTH, HEIGHT = 610, 510
 RECORD_SIZE = 10
-BAR_SCALE = 20.0            # px per unit of value
-BARS_Y = 450.0              # observations and actions
-ACTIVATIONS_Y = 425.0       # neuron activations (350 when there is no world)
-ACTIVATIONS_Y_NO_WORLD = 350.0
-INFO_POS = (0.0, 490.0)
+BAR_SCALE = 15.0            # px per unit of value; bars are clipped to +-1 to keep rows apart
+BARS_X = 90.0               # the bars start right of their labels
+BARS_WIDTH = WIDTH - BARS_X - 10
+BAR_ROWS = (("observation", 450.0), ("hidden", 415.0), ("action", 380.0))  # label, baseline
+LABEL_X = 4.0
+WORLD_BOX = (10.0, 30.0, WIDTH - 10.0, 360.0)   # xmin, ymin, xmax, ymax of the world area
+SCALE_BAR_POS = (10.0, 10.0)                    # left end, y of the scale bar
+SCALE_BAR_TARGET = 120.0    # px: the bar takes the round length closest below this
+INFO_POS = (4.0, 492.0)
 LINE_WIDTH = 1.5
+RAY_IDLE = (225, 225, 225)  # a ray's colour at activation 0; its record colour at 1
 
 WHITE = (255, 255, 255)
 RED = (255, 0, 0)
@@ -51,7 +62,70 @@ def record_colour(rec):
 
 
 def bar_width(count):
-    return float(np.clip(400.0 / count, 1.0, 20.0)) if count else 0.0
+    return float(np.clip(BARS_WIDTH / count, 1.0, 20.0)) if count else 0.0
+
+
+def ray_colour(rec):
+    """A ray's colour: from RAY_IDLE (nothing sensed) to the record's colour (activation 1)."""
+    activation = min(1.0, max(0.0, float(rec[8])))
+    full = record_colour(rec)
+    return tuple(int(round(i + activation * (f - i))) for i, f in zip(RAY_IDLE, full))
+
+
+def round_length(limit):
+    """The largest 1, 2 or 5 times a power of ten not above `limit` (> 0)."""
+    power = 10.0 ** np.floor(np.log10(limit))
+    return max(m * power for m in (1.0, 2.0, 5.0) if m * power <= limit)
+
+
+def scale_label(mm, in_metres):
+    return f"{mm / 1000:g} m" if in_metres else f"{mm:g} mm"
+
+
+def shapes_bounds(records):
+    """xmin, ymin, xmax, ymax of the shape records (types 1-4), or None."""
+    xs, ys = [], []
+    for rec in records:
+        kind = int(rec[0])
+        if kind in (1, 3):
+            xs += [rec[1] - rec[3], rec[1] + rec[3]]
+            ys += [rec[2] - rec[3], rec[2] + rec[3]]
+        elif kind in (2, 4):
+            xs += [rec[1], rec[3]]
+            ys += [rec[2], rec[4]]
+    if not xs:
+        return None
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+class View:
+    """Maps record coordinates into the world area: one zoom for x and y, centred."""
+
+    def __init__(self, bounds, box=WORLD_BOX):
+        xmin, ymin, xmax, ymax = bounds
+        width, height = max(xmax - xmin, 1e-9), max(ymax - ymin, 1e-9)
+        self.zoom = min((box[2] - box[0]) / width, (box[3] - box[1]) / height)
+        self.dx = (box[0] + box[2]) / 2 - self.zoom * (xmin + xmax) / 2
+        self.dy = (box[1] + box[3]) / 2 - self.zoom * (ymin + ymax) / 2
+
+    def point(self, x, y):
+        return self.zoom * x + self.dx, self.zoom * y + self.dy
+
+    def record(self, rec):
+        """The record in frame coordinates (radii zoomed, activations and flags kept)."""
+        out = np.array(rec, dtype=np.float64)
+        kind = int(rec[0])
+        if kind == 6:       # a scale, not a place
+            out[1] = self.zoom * rec[1]
+            return out
+        out[1], out[2] = self.point(rec[1], rec[2])
+        if kind in (1, 3):
+            out[3] = self.zoom * rec[3]
+        if kind in (2, 4, 5):
+            out[3], out[4] = self.point(rec[3], rec[4])
+        if kind == 1:
+            out[8], out[9] = self.point(rec[8], rec[9])
+        return out
 
 
 def world_records(objs):
@@ -76,6 +150,8 @@ class Canvas:
         self.width, self.height = width, height
         self.frame = np.empty((height, width, 3), np.uint8)
         self._font = None
+        self.view = None         # how the last scene was mapped into the frame
+        self.scale_bar = None    # (millimetres, pixels) of the last scale bar
         self.clear()
 
     def clear(self, colour=WHITE):
@@ -156,6 +232,10 @@ class Canvas:
 
     # --- the scene -----------------------------------------------------------------
     def draw_objects(self, records):
+        """Draws the records at their own coordinates: rays first, under the shapes."""
+        for rec in records:
+            if int(rec[0]) == 5:
+                self.line(rec[1], rec[2], rec[3], rec[4], ray_colour(rec), width=2.0)
         for rec in records:
             kind, colour = int(rec[0]), record_colour(rec)
             if kind == 1:
@@ -168,29 +248,74 @@ class Canvas:
             elif kind == 4:
                 self.fill_rect(rec[1], rec[2], rec[3], rec[4], colour)
 
-    def draw_bars(self, values_and_colours, y):
+    def draw_world(self, records):
+        """Draws the records scaled to fill the world area; remembers the mapping in
+        `self.view` (None when there are no shapes) and draws the scale bar."""
+        bounds = shapes_bounds(records)
+        self.view = View(bounds) if bounds else None
+        self.scale_bar = None
+        if self.view is None:
+            return
+        placed = [self.view.record(rec) for rec in records]
+        self.draw_objects(placed)
+        for rec in placed:
+            if int(rec[0]) == 6 and rec[1] > 0:
+                self.draw_scale_bar(rec[1], bool(rec[2]))
+
+    def draw_scale_bar(self, pixels_per_mm, in_metres):
+        """A black bar of a round length, with its length as text; kept in `self.scale_bar`
+        as (millimetres, pixels)."""
+        mm = round_length(SCALE_BAR_TARGET / pixels_per_mm)
+        length = mm * pixels_per_mm
+        x, y = SCALE_BAR_POS
+        self.fill_rect(x, y, x + length, y + 3, BLACK)
+        self.fill_rect(x, y, x + 1, y + 8, BLACK)
+        self.fill_rect(x + length - 1, y, x + length, y + 8, BLACK)
+        self.text(x + length + 8, y, scale_label(mm, in_metres))
+        self.scale_bar = (mm, length)
+
+    def draw_bars(self, values_and_colours, y, x0=BARS_X):
         count = len(values_and_colours)
         width = bar_width(count)
         gap = 1.0 if width >= 3 else 0.0
         for k, (value, colour) in enumerate(values_and_colours):
-            x = k * width
-            self.fill_rect(x, y, x + width - gap, y + BAR_SCALE * float(value), colour)
+            x = x0 + k * width
+            height = BAR_SCALE * float(np.clip(value, -1.0, 1.0))
+            self.fill_rect(x, y, x + width - gap, y + height, colour)
 
-    def draw_scene(self, objs=None, info="", ob=None, ac=None, nact=None):
-        """Clears and draws the world, the bars and the info line; returns a copy of the frame
-        (HEIGHT x WIDTH x 3 uint8)."""
+    def draw_bar_rows(self, ob, hidden, ac):
+        """One labelled row of bars per group given: observation, hidden, action."""
+        for (label, y), values, colour in zip(BAR_ROWS, (ob, hidden, ac), (RED, GREY, BLUE)):
+            if values is None:
+                continue
+            values = np.asarray(values, dtype=np.float64).reshape(-1)
+            self.line(BARS_X, y, WIDTH - 10, y, GREY, width=1.0)   # the zero line
+            self.draw_bars([(v, colour) for v in values], y)
+            self.text(LABEL_X, y - 4, label)
+
+    def draw_scene(self, objs=None, info="", ob=None, ac=None, nact=None, trial=None, step=None,
+                   fitness=None):
+        """Clears and draws the world, the bars and the text line; returns a copy of the
+        frame (HEIGHT x WIDTH x 3 uint8). nact: the network's (hidden) activations."""
         self.clear()
-        records = world_records(objs)
-        self.draw_objects(records)
-        ob = [] if ob is None else np.asarray(ob, dtype=np.float64).reshape(-1)
-        ac = [] if ac is None else np.asarray(ac, dtype=np.float64).reshape(-1)
-        self.draw_bars([(v, RED) for v in ob] + [(v, BLUE) for v in ac], BARS_Y)
-        if nact is not None:
-            acts = np.asarray(nact, dtype=np.float64).reshape(-1)
-            self.draw_bars([(v, GREY) for v in acts],
-                           ACTIVATIONS_Y if records else ACTIVATIONS_Y_NO_WORLD)
-        self.text(INFO_POS[0], INFO_POS[1], info)
+        self.draw_world(world_records(objs))
+        self.draw_bar_rows(ob, nact, ac)
+        self.text(INFO_POS[0], INFO_POS[1], info_line(info, trial, step, fitness))
         return self.frame.copy()
+
+
+def info_line(info, trial=None, step=None, fitness=None):
+    """The text line: trial, step and fitness when given, then the caller's info."""
+    parts = []
+    if trial is not None:
+        parts.append(f"trial {trial}")
+    if step is not None:
+        parts.append(f"step {step}")
+    if fitness is not None:
+        parts.append(f"fitness {fitness:.2f}")
+    if info:
+        parts.append(str(info))
+    return "   ".join(parts)
 
 
 # --- outputs ---------------------------------------------------------------------------
@@ -298,8 +423,8 @@ class Renderer:
         self.canvas = Canvas()
         self.last_frame = None
 
-    def update(self, objs, info, ob, ac, nact):
-        self.last_frame = self.canvas.draw_scene(objs, info, ob, ac, nact)
+    def update(self, objs, info, ob, ac, nact, trial=None, step=None, fitness=None):
+        self.last_frame = self.canvas.draw_scene(objs, info, ob, ac, nact, trial, step, fitness)
         if self.want_window:
             if self.window is None:
                 self.window = Window()
@@ -331,11 +456,11 @@ def configure(window=None, record=None, fps=25, every=1):
     return _renderer
 
 
-def update(objs, info, ob, ac, nact):
+def update(objs, info, ob, ac, nact, trial=None, step=None, fitness=None):
     """Draws one frame (the reference entry point used in test mode)."""
     if _renderer is None:
         configure()
-    return _renderer.update(objs, info, ob, ac, nact)
+    return _renderer.update(objs, info, ob, ac, nact, trial, step, fitness)
 
 
 def last_frame():

@@ -97,8 +97,8 @@ def run(config, args) -> None:
             if is_er and args.test == 1:
                 policy.env.render()
                 objs = policy.dobj
-            renderer.update(objs, f"Trial {trial} Step {step} Fit {reward:.2f} {total:.2f}",
-                            policy.ob, policy.ac, policy.nact)
+            renderer.update(objs, f"reward {reward:.2f}", policy.ob, policy.ac,
+                            policy.hidden_activations(), trial=trial, step=step, fitness=total)
     elif render_mode is None:   # nowhere to show frames: draw none (Er tasks stay in C++)
         print("No display: showing numbers only (use -o episode.gif to record the episodes)")
     test(policy, args.seed, path, watcher=watcher)
