@@ -24,10 +24,10 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
     *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
-    ("xhopper", "hopper.ini", 1, 1244.44),
-    ("xhalfcheetah", "halfcheetah.ini", 1, 63.39),
+    ("xhopper", "hopper.ini", 1, None),
+    ("xhalfcheetah", "halfcheetah.ini", 1, None),
     ("xant", "ant.ini", 1, 20.10),
-    ("xwalker", "walker.ini", 1, 330.80),
+    ("xwalker", "walker.ini", 1, None),
     ("xhumanoid", "humanoid.ini", 1, 47.93),
 ]
 
@@ -66,13 +66,13 @@ def test_shipped_predprey_snapshots_replay_as_stored():
 # episodes, and the seed of our best shipped robot that reaches it (None: none yet; the
 # folder's README says where its run stands).
 ORIGINAL_LEVEL = {
-    "xhopper": ("hopper.ini", 1750, None),
+    "xhopper": ("hopper.ini", 1750, 1),
     "xhalfcheetah": ("halfcheetah.ini", 1300, None),
     "xant": ("ant.ini", 1600, None),
     "xwalker": ("walker.ini", 630, None),
     "xhumanoid": ("humanoid.ini", 1500, None),
     "xdpole": ("ErDpole.ini", 680, None),
-    "xpendulum": ("pendulum.ini", -160, None),
+    "xpendulum": ("pendulum.ini", -160, 1),
     "xacrobot": ("acrobot.ini", -90, 1),
 }
 
