@@ -109,11 +109,13 @@ def describe_options() -> str:
 def task_options() -> dict:
     """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables."""
     import importlib
-    tables = {}
-    for task in ("ErDiscrim", "ErPredprey"):
-        table = importlib.import_module(task).TASK_OPTIONS
-        tables[task] = [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
-    return tables
+    return {task: task_option_rows(importlib.import_module(task)) for task in ("ErDiscrim", "ErPredprey")}
+
+
+def task_option_rows(module) -> list:
+    """An Er task module's TASK_OPTIONS table (none for ErDpole) as Option rows."""
+    table = getattr(module, "TASK_OPTIONS", {})
+    return [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
 
 
 def _attr(name):
@@ -142,8 +144,14 @@ class Config:
     task: dict
 
 
-def _convert(option, raw, path, section):
+def convert_value(option: Option, raw: str, path: str, section: str) -> object:
+    """The typed value of `raw` for `option`; a value of the wrong type, or NaN and
+    infinity for a number, is a UsageError naming the file and the option."""
     text = raw.strip()
+    if option.type is bool:
+        if text not in ("0", "1"):
+            raise UsageError(f"{path}: [{section}] {option.name} = {raw!r}: expected 0 or 1")
+        return text == "1"
     try:
         if option.type is int:
             return int(text)
@@ -168,7 +176,7 @@ def _read_section(parser, section, options, path):
                 close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
                 hint = f"; did you mean {known[close[0]].name}?" if close else ""
                 raise UsageError(f"{path}: unknown option [{section}] {key}{hint}")
-            values[key] = _convert(known[key], raw, path, section)
+            values[key] = convert_value(known[key], raw, path, section)
     return values
 
 

@@ -7,6 +7,7 @@ module named by `[ADAPT] import`, if any).
 import difflib
 import importlib
 
+from evorobotpy import config as config_module
 from evorobotpy.envnames import ER_TASKS, resolve_gym_id
 from evorobotpy.errors import UsageError
 from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
@@ -25,33 +26,19 @@ def make_policy(config, render_mode: str = None):   # -> a policy of evorobotpy.
     return _make_gym(config, name, render_mode)
 
 
-def _parse_task_value(kind, text):
-    if kind is bool:
-        if text.strip().lower() in ("1", "true", "yes", "on"):
-            return True
-        if text.strip().lower() in ("0", "false", "no", "off"):
-            return False
-        raise ValueError("expected 0 or 1")
-    if kind is float:
-        value = float(text)
-        if value != value or value in (float("inf"), float("-inf")):
-            raise ValueError("expected a finite number")
-        return value
-    return kind(text.strip())
-
-
 def apply_task_options(config, name, env, module):
     """Set the [TASK] options of `config` on the Er task `env` (module.TASK_OPTIONS
     names them, with their types); an unknown name or a bad value is a UsageError."""
-    options = getattr(module, "TASK_OPTIONS", {})
+    options = {o.name: o for o in config_module.task_option_rows(module)}
     for key, text in config.task.items():
         if key not in options:
             close = difflib.get_close_matches(key, options, n=1, cutoff=0.6)
             known = f"; did you mean {close[0]}?" if close else (
                 f" (its options: {', '.join(options)})" if options else " (it has none)")
             raise UsageError(f"{config.path}: unknown option [TASK] {key} for {name}{known}")
+        value = config_module.convert_value(options[key], text, config.path, "TASK")
         try:
-            setattr(env, key, _parse_task_value(options[key][0], text))
+            setattr(env, key, value)      # the task checks ranges and names
         except ValueError as err:
             raise UsageError(f"{config.path}: [TASK] {key} = {text!r}: {err}") from None
 
