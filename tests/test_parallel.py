@@ -1,5 +1,6 @@
 """Worker processes give the same files as one process, and a dead worker stops the run cleanly."""
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -93,3 +94,27 @@ def test_batches_send_the_long_job_alone_first_then_shrink():
 def test_dispatch_of_no_jobs_returns_nothing():
     from evorobotpy.evaluation import dispatch
     assert dispatch([], 2, None, None) == []
+
+
+def test_workers_are_pinned_to_distinct_cores_only_when_there_are_enough():
+    from evorobotpy.evaluation import worker_cores
+    cores = sorted(os.sched_getaffinity(0))
+    assert worker_cores(len(cores)) == cores
+    assert worker_cores(1) == cores[:1]
+    assert worker_cores(len(cores) + 1) == [None] * (len(cores) + 1)
+
+
+def test_jobs_and_results_survive_their_compact_form():
+    from evorobotpy.evaluation import (Job, Result, pack_jobs, pack_results, unpack_jobs,
+                                       unpack_results)
+    jobs = [Job(3, 7, params=np.arange(4.0)), Job(1, 11, pair=(5, 2, -1.0)), Job(1, 12, pair=(5, 3, 1.0))]
+    back = unpack_jobs(pickle.loads(pickle.dumps(pack_jobs(jobs))))
+    assert [(j.ntrials, j.seed, j.pair) for j in back] == [(j.ntrials, j.seed, j.pair) for j in jobs]
+    assert back[0].params.tobytes() == jobs[0].params.tobytes() and back[1].params is None
+    stats = (np.ones(2), np.full(2, 2.0), 3.0)
+    results = [Result(1.5, 10, None, 0.25), Result(-2.0, 3, stats, 0.5)]
+    back = unpack_results(pickle.loads(pickle.dumps(pack_results([4, 9], results))))
+    assert [index for index, _ in back] == [4, 9]
+    assert [(r.fitness, r.steps, r.seconds) for _, r in back] == [(1.5, 10, 0.25), (-2.0, 3, 0.5)]
+    assert back[0][1].norm_stats is None
+    assert [np.asarray(x).tobytes() for x in back[1][1].norm_stats] == [np.asarray(x).tobytes() for x in stats]

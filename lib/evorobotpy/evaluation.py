@@ -6,11 +6,19 @@ directly or as an OpenAI-ES perturbation (generation, pair, sign) that the worke
 redraws from the seed, so per generation only the centroid, seeds and fitnesses travel.
 Every job runs through `run_job`, whichever evaluator runs it, and the caller folds the
 results in job order: the numbers are the same for any number of workers.
+
+Worker processes get a generation's perturbation matrix through shared memory (the
+master has drawn it anyway), each evaluation's job list once, as arrays, and then only
+the indices of each batch; results come back as arrays. Per generation the master
+pickles a few arrays, not hundreds of objects.
 """
 import collections
 import dataclasses
 import multiprocessing
 import multiprocessing.connection
+import os
+import pickle
+from multiprocessing import shared_memory
 import time
 import traceback
 
@@ -84,6 +92,85 @@ def run_job(policy, job: Job, context: Context, scratch: Scratch) -> Result:
     return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
 
 
+def pack_jobs(jobs: list) -> dict:
+    """A job list as a few arrays (plus the explicit parameter vectors), cheap to pickle."""
+    pairs = [job.pair or (-1, -1, 0.0) for job in jobs]
+    return {"ntrials": np.array([job.ntrials for job in jobs], dtype=np.int64),
+            "seed": np.array([job.seed for job in jobs], dtype=np.int64),
+            "pair": np.array([pair[:2] for pair in pairs], dtype=np.int64).reshape(-1, 2),
+            "sign": np.array([pair[2] for pair in pairs], dtype=np.float64),
+            "params": {i: job.params for i, job in enumerate(jobs) if job.params is not None}}
+
+
+def unpack_jobs(packed: dict) -> list:
+    jobs = []
+    for i, (ntrials, seed) in enumerate(zip(packed["ntrials"].tolist(), packed["seed"].tolist())):
+        if i in packed["params"]:
+            jobs.append(Job(ntrials, seed, params=packed["params"][i]))
+        else:
+            t, index = packed["pair"][i].tolist()
+            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i]))))
+    return jobs
+
+
+def pack_results(indices: list, results: list) -> tuple:
+    return (indices, np.array([r.fitness for r in results], dtype=np.float64),
+            np.array([r.steps for r in results], dtype=np.int64),
+            np.array([r.seconds for r in results], dtype=np.float64),
+            {k: r.norm_stats for k, r in enumerate(results) if r.norm_stats is not None})
+
+
+def unpack_results(packed: tuple) -> list:
+    indices, fitness, steps, seconds, stats = packed
+    return [(index, Result(float(fitness[k]), int(steps[k]), stats.get(k), float(seconds[k])))
+            for k, index in enumerate(indices)]
+
+
+class SharedNoise:
+    """The master's copy of a generation's perturbation matrix in shared memory, so that
+    workers read the rows they need instead of redrawing the matrix each."""
+
+    def __init__(self):
+        self.block = None
+
+    def publish(self, noise: np.ndarray) -> tuple:
+        """Copy `noise` into the block (grown if needed); (name, shape) for the workers."""
+        if self.block is None or self.block.size < noise.nbytes:
+            self.close()
+            self.block = shared_memory.SharedMemory(create=True, size=max(noise.nbytes, 8))
+        np.ndarray(noise.shape, dtype=np.float64, buffer=self.block.buf)[...] = noise
+        return self.block.name, noise.shape
+
+    def close(self) -> None:
+        if self.block is not None:
+            self.block.close()
+            self.block.unlink()
+            self.block = None
+
+
+class SharedNoiseView:
+    """A worker's read-only view of the master's SharedNoise block."""
+
+    def __init__(self):
+        self.block, self.name = None, None
+
+    def view(self, name: str, shape: tuple) -> np.ndarray:
+        if name != self.name:
+            self.close()
+            # spawned workers share the master's resource tracker, which unlinks the
+            # block once, when the master does
+            self.block = shared_memory.SharedMemory(name=name)
+            self.name = name
+        array = np.ndarray(shape, dtype=np.float64, buffer=self.block.buf)
+        array.flags.writeable = False
+        return array
+
+    def close(self) -> None:
+        if self.block is not None:
+            self.block.close()
+            self.block, self.name = None, None
+
+
 class SerialEvaluator:
     """Runs the jobs one after the other with the caller's own policy."""
 
@@ -107,24 +194,44 @@ class WorkerError(UsageError):
     """A worker process failed; the run stops with its last checkpoint intact."""
 
 
-def _worker_main(connection, config):
+def worker_cores(workers: int) -> list:
+    """The core each worker is pinned to, or Nones when there are more workers than cores.
+    A worker that stays on its core keeps its caches: on a 2-core machine, two pinned
+    workers ran xdiscrim about 10% faster than two the scheduler moved around."""
+    if not hasattr(os, "sched_getaffinity"):
+        return [None] * workers
+    cores = sorted(os.sched_getaffinity(0))
+    return cores[:workers] if workers <= len(cores) else [None] * workers
+
+
+def _worker_main(connection, config, core=None):
+    shared, jobs = SharedNoiseView(), []
+    if core is not None:
+        os.sched_setaffinity(0, {core})
     try:
         policy = problems.make_policy(config)
         context, scratch = None, Scratch(policy.nparams)
         while True:
             message = connection.recv()
-            if message[0] == "context":
-                context = message[1]
+            if message[0] == "batch":     # indices into the evaluation's job list
+                indices = message[1]
+                connection.send(("results", pack_results(
+                    indices, [run_job(policy, jobs[i], context, scratch) for i in indices])))
+            elif message[0] == "jobs":
+                jobs = unpack_jobs(message[1])
+            elif message[0] == "context":
+                context, noise = message[1], message[2]
+                if noise is not None:
+                    context = dataclasses.replace(context, noise=shared.view(*noise))
                 policy.set_normalization_vector(context.normvector)
-            elif message[0] == "jobs":   # a batch of (index, job)
-                connection.send(("results", [(index, run_job(policy, job, context, scratch))
-                                             for index, job in message[1]]))
             else:
                 return
     except (EOFError, BrokenPipeError, ConnectionResetError):
         return   # the master is gone: nothing to report to
     except BaseException as err:   # report anything, then stop: the master ends the run
         connection.send(("error", f"{type(err).__name__}: {err}", traceback.format_exc()))
+    finally:
+        shared.close()
 
 
 HELD_BATCHES = 2
@@ -201,22 +308,28 @@ class ProcessEvaluator:
     def __init__(self, config, workers):
         context = multiprocessing.get_context("spawn")
         self.connections, self.processes = [], []
-        for _ in range(workers):
+        for core in worker_cores(workers):
             mine, theirs = context.Pipe()
-            process = context.Process(target=_worker_main, args=(theirs, config), daemon=True)
+            process = context.Process(target=_worker_main, args=(theirs, config, core), daemon=True)
             process.start()
             theirs.close()
             self.connections.append(mine)
             self.processes.append(process)
+        self.shared = SharedNoise()
 
     def set_context(self, context: Context) -> None:
-        context = dataclasses.replace(context, noise=None)   # workers redraw what they need
-        for connection in self.connections:
-            self._send(connection, ("context", context))
+        noise = None if context.noise is None else self.shared.publish(context.noise)
+        self._send_all(("context", dataclasses.replace(context, noise=None), noise))
 
-    def _send(self, connection, message):
+    def _send_all(self, message):
+        """One pickling for every worker."""
+        blob = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
+        for connection in self.connections:
+            self._send(connection, blob)
+
+    def _send(self, connection, blob):
         try:
-            connection.send(message)
+            connection.send_bytes(blob)
         except (BrokenPipeError, ConnectionResetError, EOFError):
             self._failed(self.connections.index(connection))
 
@@ -229,10 +342,13 @@ class ProcessEvaluator:
                           f"is kept: run the same command to resume")
 
     def run(self, jobs: list) -> list:
+        if jobs:
+            self._send_all(("jobs", pack_jobs(jobs)))
         return dispatch(jobs, len(self.connections), self._give, self._returned)
 
     def _give(self, worker, batch):
-        self._send(self.connections[worker], ("jobs", batch))
+        self._send(self.connections[worker], pickle.dumps(("batch", [index for index, _ in batch]),
+                                                          protocol=pickle.HIGHEST_PROTOCOL))
 
     def _returned(self, busy):
         """(worker, [(index, result), ...]) of the next batch back from one of `busy`."""
@@ -244,7 +360,7 @@ class ProcessEvaluator:
             self._failed(worker)
         if message[0] == "error":
             self._failed(worker, message[1])
-        return worker, message[1]
+        return worker, unpack_results(message[1])
 
     def close(self) -> None:
         for connection in self.connections:
@@ -257,3 +373,4 @@ class ProcessEvaluator:
             if process.is_alive():
                 process.kill()
         self.connections, self.processes = [], []
+        self.shared.close()

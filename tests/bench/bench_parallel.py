@@ -1,6 +1,6 @@
 """Parallel efficiency of the worker processes: serial time / parallel time, 2 workers.
 
-For the xhopper and xdpole settings, a few OpenAI-ES generations are run with one
+For the xhopper, xdpole and xdiscrim settings, a few OpenAI-ES generations are run with one
 process and with two workers (same seed, so the same episodes); the script prints the
 seconds per generation, the efficiency (target >= 1.8) and the overhead of the parallel
 machinery: the time the two workers are not running episodes (a generation's time minus
@@ -33,7 +33,7 @@ from evorobotpy.salimans import Salimans
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 
-SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini")]
+SETTINGS = [("xhopper", "hopper.ini"), ("xdpole", "ErDpole.ini"), ("xdiscrim", "ErDiscrim.ini")]
 TRAINED = "centroidS1.npy"
 NORMALISATION_WEIGHT = 1e6   # episodes' worth of statistics behind a loaded normalisation vector
 
