@@ -67,7 +67,7 @@ def test_shipped_predprey_snapshots_replay_as_stored():
 # folder's README says where its run stands).
 ORIGINAL_LEVEL = {
     "xhopper": ("hopper.ini", 1750, 1),
-    "xhalfcheetah": ("halfcheetah.ini", 1300, None),
+    "xhalfcheetah": ("halfcheetah.ini", 1300, 1),
     "xant": ("ant.ini", 1600, None),
     "xwalker": ("walker.ini", 630, None),
     "xhumanoid": ("humanoid.ini", 1500, None),
