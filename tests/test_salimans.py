@@ -48,10 +48,45 @@ def expected_generation(policy, theta, seed, t, pairs, sigma, stepsize, wdecay):
         utility[index] = rank / (len(fitness) - 1) - 0.5
     gradient = sum((utility[2 * b] - utility[2 * b + 1]) * noise[b] for b in range(pairs))
     gradient = gradient / (2 * pairs * sigma)
-    direction = -gradient + (0.005 * theta if wdecay else 0.0)
+    direction = -gradient + (0.005 / sigma * theta if wdecay else 0.0)
     m, v = 0.1 * direction, 0.001 * direction ** 2
     a = stepsize * math.sqrt(1 - 0.999) / (1 - 0.9)
     return theta - a * m / (np.sqrt(v) + 1e-8), fitness
+
+
+def reference_steps(theta, noise, fitness, sigma, stepsize, wdecay, steps):
+    """The reference's updates: its gradient is not divided by sigma, and the decay
+    0.005 theta is added to that gradient (algorithms.md of the spec, steps 8-10)."""
+    order = sorted(range(len(fitness)), key=lambda i: (fitness[i], i))
+    utility = [0.0] * len(fitness)
+    for rank, index in enumerate(order):
+        utility[index] = rank / (len(fitness) - 1) - 0.5
+    g = sum((utility[2 * b] - utility[2 * b + 1]) * noise[b] for b in range(len(noise))) / (2 * len(noise))
+    m = v = 0.0
+    for t in range(1, steps + 1):
+        direction = -g + (0.005 * theta if wdecay else 0.0)
+        m = 0.9 * m + 0.1 * direction
+        v = 0.999 * v + 0.001 * direction ** 2
+        a = stepsize * math.sqrt(1 - 0.999 ** t) / (1 - 0.9 ** t)
+        theta = theta - a * m / (np.sqrt(v) + 1e-8)
+    return theta
+
+
+@pytest.mark.parametrize("wdecay", [0, 1])
+def test_update_moves_as_the_references_does(wdecay):
+    """Dividing the gradient by sigma (as in the paper) changes nothing but Adam's epsilon,
+    provided the decay is divided by sigma too: the decay then weighs as in the reference.
+    Large weights make the decay as big as the gradient, so its weight shows."""
+    from evorobotpy import openai_es
+    rng = np.random.default_rng(3)
+    theta = rng.uniform(-20, 20, 8)
+    noise = rng.standard_normal((5, 8))
+    fitness = rng.standard_normal(10)
+    ours, adam = theta.copy(), Adam(8, 0.01)
+    for _ in range(5):
+        openai_es.update(ours, adam, noise, fitness, 0.02, bool(wdecay))
+    expected = reference_steps(theta, noise, fitness, 0.02, 0.01, wdecay, 5)
+    assert ours == pytest.approx(expected, rel=1e-6, abs=1e-9)
 
 
 @pytest.mark.parametrize("wdecay", [0, 1])

@@ -51,7 +51,8 @@ ADAPT_OPTIONS = [
     Option("sampleSize", int, 20, "OpenAI-ES: antithetic pairs per generation (0: 4+3 ln nparams); SSS: population"),
     Option("stepsize", float, 0.01, "Adam learning rate"),
     Option("noiseStdDev", float, 0.02, "standard deviation of the parameter perturbations"),
-    Option("wdecay", int, 0, "1: weight decay, adds 0.005*theta to the descent direction"),
+    Option("wdecay", int, 0, "1: weight decay, adds 0.005*theta/sigma to the descent direction "
+           "(as strong as in the original, whose gradient was not divided by sigma)"),
     Option("sameenvcond", int, 0, "1: every candidate of a generation sees the same episodes"),
     Option("evalCenter", int, 1, "1: evaluate the centroid each generation (0: skip it)"),
     Option("saveeach", float, 60.0, "minutes between saves of the output files"),

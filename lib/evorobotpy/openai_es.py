@@ -43,5 +43,7 @@ def update(theta: np.ndarray, adam: Adam, noise: np.ndarray, fitness: np.ndarray
     gradient = weights @ noise / (2 * len(noise) * sigma)
     direction = -gradient
     if weight_decay:
-        direction += WEIGHT_DECAY * theta
+        # The reference adds the decay to a gradient it does not divide by sigma; scaling
+        # the decay by 1/sigma keeps that ratio, so the decay is as strong as there.
+        direction += (WEIGHT_DECAY / sigma) * theta
     theta += adam.step(direction)

@@ -7,7 +7,7 @@ Generation t, with B pairs and noise std sigma:
   3. utilities u = rank/(2B-1) - 0.5 (rank 0 = worst), pair weight w_b = u+ - u-;
   4. the centroid is evaluated (unless evalCenter = 0) and the better of it and the
      best sample is post-evaluated on nttrials fixed episodes (seed + 100000);
-  5. gradient g = sum_b w_b e_b / (2 B sigma); descent direction -g (+ 0.005 theta with
+  5. gradient g = sum_b w_b e_b / (2 B sigma); descent direction -g (+ 0.005 theta / sigma with
      wdecay); Adam with bias correction moves theta.
 """
 import math
