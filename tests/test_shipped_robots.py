@@ -71,7 +71,7 @@ ORIGINAL_LEVEL = {
     "xant": ("ant.ini", 1600, None),
     "xwalker": ("walker.ini", 630, None),
     "xhumanoid": ("humanoid.ini", 1500, None),
-    "xdpole": ("ErDpole.ini", 680, None),
+    "xdpole": ("ErDpole.ini", 680, 1),
     "xpendulum": ("pendulum.ini", -160, 1),
     "xacrobot": ("acrobot.ini", -90, 1),
 }
