@@ -3,7 +3,9 @@
 An algorithm hands a list of Jobs to an evaluator and gets, in job order, each job's
 fitness, steps and normalisation statistics. A job names its parameters either
 directly or as an OpenAI-ES perturbation (generation, pair, sign) that the worker
-redraws from the seed, so per generation only the centroid, seeds and fitnesses travel.
+rebuilds from the generation's perturbation matrix (read from shared memory, or
+redrawn from the seed on a Ray node), so per generation only the centroid, seeds and
+fitnesses travel.
 Every job runs through `run_job`, whichever evaluator runs it, and the caller folds the
 results in job order: the numbers are the same for any number of workers.
 
