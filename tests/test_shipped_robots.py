@@ -26,8 +26,8 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
     ("xhopper", "hopper.ini", 1, None),
     ("xhalfcheetah", "halfcheetah.ini", 1, None),
-    ("xant", "ant.ini", 1, 20.10),
-    ("xwalker", "walker.ini", 1, None),
+    ("xant", "ant.ini", 2, None),
+    ("xwalker", "walker.ini", 2, None),
     ("xhumanoid", "humanoid.ini", 1, 47.93),
 ]
 
