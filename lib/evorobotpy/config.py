@@ -11,6 +11,7 @@ import difflib
 import math
 import os
 
+from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 
 
@@ -108,9 +109,11 @@ def describe_options() -> str:
 
 
 def task_options() -> dict:
-    """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables."""
+    """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables,
+    for the Er tasks that have any."""
     import importlib
-    return {task: task_option_rows(importlib.import_module(task)) for task in ("ErDiscrim", "ErPredprey")}
+    rows = {task: task_option_rows(importlib.import_module(task)) for task in ER_TASKS}
+    return {task: options for task, options in rows.items() if options}
 
 
 def task_option_rows(module) -> list:

@@ -82,12 +82,7 @@ bool ErDiscrimModel::render(const ErDiscrimState& s, double* dobj, int capacity_
     RecordWriter w(dobj, capacity_doubles);
     draw_scene(w, scene(s), kPixelsPerMm);
     draw_robot(w, s.robots[0], kPixelsPerMm);
-    if (w.has_room(explanation_records(kRobots))) {
-        double ir[8];  // noise-free: drawing must not draw from the episode's random stream
-        infrared(scene(s), s.robots, 0, ir, options.ir_rows);
-        draw_ir_rays(w, s.robots[0], ir, kPixelsPerMm);
-        w.scale(kPixelsPerMm, false);
-    }
+    draw_explanation(w, scene(s), s.robots, options.ir_rows, kPixelsPerMm);
     return w.finish();
 }
 

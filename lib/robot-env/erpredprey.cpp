@@ -71,14 +71,7 @@ bool ErPredpreyModel::render(const ErPredpreyState& s, double* dobj, int capacit
     RecordWriter w(dobj, capacity_doubles);
     draw_scene(w, arena, kPixelsPerMm);
     for (const Robot& r : s.robots) draw_robot(w, r, kPixelsPerMm);
-    if (w.has_room(explanation_records(kRobots))) {
-        for (int i = 0; i < kRobots; ++i) {
-            double ir[8];
-            infrared(arena, s.robots, i, ir, options.ir_rows);
-            draw_ir_rays(w, s.robots[i], ir, kPixelsPerMm);
-        }
-        w.scale(kPixelsPerMm, false);
-    }
+    draw_explanation(w, arena, s.robots, options.ir_rows, kPixelsPerMm);
     return w.finish();
 }
 

@@ -1,6 +1,7 @@
 // The robot worlds as display records (lib/common/records.h), `scale` pixels per mm.
 #pragma once
 #include <cmath>
+#include <vector>
 
 #include "ir_model.h"
 #include "records.h"
@@ -46,5 +47,20 @@ inline int records_needed(const Scene& scene, int nrobots) { return scene.size()
 
 // records the rays of nrobots robots and the scale add when the buffer has room for them
 inline int explanation_records(int nrobots) { return 8 * nrobots + 1; }
+
+// What explains the drawing, when the buffer has room after the shapes: each robot's
+// infrared rays with its noise-free activations (drawing must not draw from the
+// episode's random stream), then the scale.
+inline void draw_explanation(RecordWriter& w, const Scene& scene, const std::vector<Robot>& robots,
+                             IrRows rows, double scale) {
+    const int n = static_cast<int>(robots.size());
+    if (!w.has_room(explanation_records(n))) return;
+    for (int i = 0; i < n; ++i) {
+        double ir[8];
+        infrared(scene, robots, i, ir, rows);
+        draw_ir_rays(w, robots[i], ir, scale);
+    }
+    w.scale(scale, false);
+}
 
 }  // namespace evo
