@@ -83,6 +83,19 @@ def test_same_seed_gives_identical_files(tmp_path):
     assert outputs[0] == outputs[1]
 
 
+def wait_for_generation(checkpoint, generation, deadline=120):
+    """Until the run's checkpoint holds `generation` (or the deadline passes)."""
+    end = time.time() + deadline
+    while time.time() < end:
+        if checkpoint.exists():
+            try:
+                if int(np.load(checkpoint)["generation"]) >= generation:
+                    return
+            except (OSError, ValueError, KeyError):
+                pass
+        time.sleep(0.02)
+
+
 def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     straight, killed = tmp_path / "straight", tmp_path / "killed"
     for folder in (straight, killed):
@@ -93,15 +106,7 @@ def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3"],
                                cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     checkpoint = killed / "checkpointS3.npz"
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if checkpoint.exists():
-            try:
-                if int(np.load(checkpoint)["generation"]) >= 3:
-                    break
-            except (OSError, ValueError, KeyError):
-                pass
-        time.sleep(0.02)
+    wait_for_generation(checkpoint, 3)
     process.send_signal(signal.SIGKILL)
     process.wait()
     assert int(np.load(checkpoint)["steps"]) < 120000, "the run ended before it could be killed"
@@ -111,3 +116,50 @@ def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     assert "Resuming seed 3" in resumed.stdout
     for name in ("statS3.npy", "bestgS3.npy", "centroidS3.npy"):
         assert (killed / name).read_bytes() == (straight / name).read_bytes(), name
+
+
+def test_ctrl_c_stops_after_the_generation_with_files_written_and_resumes_exactly(tmp_path):
+    straight, stopped = tmp_path / "straight", tmp_path / "stopped"
+    for folder in (straight, stopped):
+        folder.mkdir()
+        write_ini(str(folder), CARTPOLE.format(budget=0.12))
+    assert run_es(["-f", "test.ini", "-s", "3"], str(straight)).returncode == 0
+
+    # its own process group, as a terminal's: Ctrl-C reaches the workers too
+    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3",
+                                "-w", "2"], cwd=stopped, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    checkpoint = stopped / "checkpointS3.npz"
+    wait_for_generation(checkpoint, 3)
+    os.killpg(process.pid, signal.SIGINT)
+    stderr = process.communicate(timeout=60)[1]
+    assert process.returncode == 130, stderr
+    assert re.search(r"stopped on SIGINT after generation \d+, files and checkpoint written", stderr)
+    assert "Traceback" not in stderr
+    ckpt = np.load(checkpoint)
+    assert int(ckpt["steps"]) < 120000, "the run ended before it could be stopped"
+    # the files are those of the checkpoint's generation, not of an earlier save
+    rows = np.load(stopped / "statS3.npy").reshape(-1, 6)
+    assert len(rows) == int(ckpt["reported"]) and rows[-1, 0] == ckpt["stats"][-1, 0]
+
+    resumed = run_es(["-f", "test.ini", "-s", "3"], str(stopped))
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("statS3.npy", "bestgS3.npy", "centroidS3.npy"):
+        assert (stopped / name).read_bytes() == (straight / name).read_bytes(), name
+
+
+def test_sigterm_stops_a_run_whose_ctrl_c_is_ignored(tmp_path):
+    """A run started in the background keeps SIGINT ignored; SIGTERM still stops it cleanly."""
+    write_ini(str(tmp_path), CARTPOLE.format(budget=0.12))
+    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3"],
+                               cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    checkpoint = tmp_path / "checkpointS3.npz"
+    wait_for_generation(checkpoint, 2)
+    process.send_signal(signal.SIGINT)       # ignored: the run goes on
+    wait_for_generation(checkpoint, int(np.load(checkpoint)["generation"]) + 2)
+    assert process.poll() is None
+    process.send_signal(signal.SIGTERM)
+    stderr = process.communicate(timeout=60)[1]
+    assert process.returncode == 143, stderr
+    assert "stopped on SIGTERM" in stderr

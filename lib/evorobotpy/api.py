@@ -31,7 +31,9 @@ def evolve(environment: str, seed: int = 1, outdir: str = ".", workers: int = 1,
     """Evolve a policy for `environment` (any name es.py accepts: a Gymnasium id, an
     evorobotpy/... id, an Er task) with the .ini options given as keywords
     (algo="CMAES", maxmsteps=0.1, nhiddens=10, ...). The files of the run (statS, bestgS,
-    checkpoint, ...) go to `outdir`; `workers` as es.py's -w (0: one per core)."""
+    checkpoint, ...) go to `outdir`; `workers` as es.py's -w (0: one per core). Ctrl-C
+    stops the run at the end of a generation, files written, raising
+    errors.StoppedOnRequest; calling evolve again with the same arguments resumes it."""
     config = configuration.from_options("evolve()", environment=environment, **options)
     name = config.adapt.algo
     cls = algorithms.resolve(name, "algo", os.path.join(os.path.abspath(outdir), "evolve.ini"))

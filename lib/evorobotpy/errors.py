@@ -8,12 +8,25 @@ class UsageError(Exception):
     """A problem with the user's input, explained in one line."""
 
 
+class StoppedOnRequest(Exception):
+    """A run stopped at the end of a generation because it was asked to (Ctrl-C or
+    SIGTERM): its files and checkpoint are written; `status` is the exit status."""
+
+    def __init__(self, message: str, status: int):
+        super().__init__(message)
+        self.status = status
+
+
 def run_script(main, name: str, catch=(UsageError,), on_interrupt: str = "interrupted") -> None:
     """Run a command-line script's main(argv): its mistakes become one line on stderr
-    and exit status 2, never a traceback; Ctrl-C exits with status 130."""
+    and exit status 2, never a traceback; Ctrl-C exits with status 130 (a run asked to
+    stop says where it stopped, with 130 or 143)."""
     import sys
     try:
         sys.exit(main(sys.argv[1:]))
+    except StoppedOnRequest as stop:
+        print(f"{name}: {stop}", file=sys.stderr)
+        sys.exit(stop.status)
     except catch as err:
         print(f"{name}: error: {err}", file=sys.stderr)
         sys.exit(2)

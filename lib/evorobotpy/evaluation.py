@@ -20,6 +20,7 @@ import multiprocessing
 import multiprocessing.connection
 import os
 import pickle
+import signal
 from multiprocessing import shared_memory
 import time
 import traceback
@@ -207,6 +208,8 @@ def worker_cores(workers: int) -> list:
 
 
 def _worker_main(connection, config, core=None):
+    # Ctrl-C reaches the whole process group: the master decides when its workers stop
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     shared, jobs = SharedNoiseView(), []
     if core is not None:
         os.sched_setaffinity(0, {core})

@@ -3,13 +3,18 @@ checkpoint (checkpointS<seed>.npz) and the start of the console lines.
 
 A checkpoint is one .npz written atomically after every generation; a run killed at
 any moment resumes from the last one and gives the files an uninterrupted run gives.
+Ctrl-C or SIGTERM during a run asks it to stop at the end of the generation, with its
+output files written as well (a second one stops it at once, checkpoint kept).
 """
 import os
+import signal
+import sys
+import threading
 import time
 
 import numpy as np
 
-from evorobotpy.errors import UsageError
+from evorobotpy.errors import StoppedOnRequest, UsageError
 
 
 def read(path: str) -> dict:
@@ -40,18 +45,59 @@ def resuming(seed: int, generation: int, path: str) -> str:
             f"(delete it to start afresh)")
 
 
+class StopRequests:
+    """While a run is in progress, SIGINT (Ctrl-C) and SIGTERM set `requested` instead of
+    killing it, so that it can stop where its files are consistent; a second signal
+    interrupts at once. A signal that was ignored stays ignored (a run started in the
+    background by a shell), and outside the main thread nothing changes."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.requested, self.previous = None, {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for signum in self.SIGNALS:
+                if signal.getsignal(signum) is not signal.SIG_IGN:
+                    self.previous[signum] = signal.signal(signum, self.handle)
+        return self
+
+    def handle(self, signum, frame):
+        if self.requested is not None:
+            raise KeyboardInterrupt
+        self.requested = signal.Signals(signum)
+        print(f"{self.requested.name}: stopping at the end of this generation "
+              f"(again to stop now, losing it)", file=sys.stderr, flush=True)
+
+    def __exit__(self, *exc):
+        for signum, handler in self.previous.items():
+            signal.signal(signum, handler)
+        self.previous = {}
+
+    def stopped(self, run) -> StoppedOnRequest:
+        return StoppedOnRequest(
+            f"stopped on {self.requested.name} after generation {run.generation_count}, files and "
+            f"checkpoint written; run the same command to resume", 128 + int(self.requested))
+
+
 def generations(run, advance, before_end=None) -> None:
     """The generation loop of both runners: advance() until run.finished(), with a
     checkpoint after every generation and the output files every saveeach minutes and
-    at the end (after before_end(), if given); then the run's time."""
+    at the end (after before_end(), if given); then the run's time. Asked to stop, it
+    writes the files after the generation in progress and raises StoppedOnRequest."""
     run.started = time.time()
     last_save = time.time()
-    while not run.finished():
-        advance()
-        run.save_checkpoint()
-        if time.time() - last_save > run.config.adapt.saveeach * 60:
-            run.save()
-            last_save = time.time()
+    with StopRequests() as stop:
+        while not run.finished():
+            advance()
+            run.save_checkpoint()
+            if stop.requested:
+                run.save()
+                raise stop.stopped(run)
+            if time.time() - last_save > run.config.adapt.saveeach * 60:
+                run.save()
+                last_save = time.time()
     if before_end is not None:
         before_end()
     run.save_checkpoint()
