@@ -96,12 +96,23 @@ def wait_for_generation(checkpoint, generation, deadline=120):
         time.sleep(0.02)
 
 
-def test_killed_run_resumes_to_the_same_statistics(tmp_path):
-    straight, killed = tmp_path / "straight", tmp_path / "killed"
-    for folder in (straight, killed):
+def straight_and_interrupted(tmp_path, name):
+    """Two folders with the same 0.12 M-step CartPole run: the first run through, seed 3."""
+    straight, interrupted = tmp_path / "straight", tmp_path / name
+    for folder in (straight, interrupted):
         folder.mkdir()
         write_ini(str(folder), CARTPOLE.format(budget=0.12))
     assert run_es(["-f", "test.ini", "-s", "3"], str(straight)).returncode == 0
+    return straight, interrupted
+
+
+def assert_same_files(folder, reference):
+    for name in ("statS3.npy", "bestgS3.npy", "centroidS3.npy"):
+        assert (folder / name).read_bytes() == (reference / name).read_bytes(), name
+
+
+def test_killed_run_resumes_to_the_same_statistics(tmp_path):
+    straight, killed = straight_and_interrupted(tmp_path, "killed")
 
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3"],
                                cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -114,16 +125,11 @@ def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     resumed = run_es(["-f", "test.ini", "-s", "3"], str(killed))
     assert resumed.returncode == 0, resumed.stderr
     assert "Resuming seed 3" in resumed.stdout
-    for name in ("statS3.npy", "bestgS3.npy", "centroidS3.npy"):
-        assert (killed / name).read_bytes() == (straight / name).read_bytes(), name
+    assert_same_files(killed, straight)
 
 
 def test_ctrl_c_stops_after_the_generation_with_files_written_and_resumes_exactly(tmp_path):
-    straight, stopped = tmp_path / "straight", tmp_path / "stopped"
-    for folder in (straight, stopped):
-        folder.mkdir()
-        write_ini(str(folder), CARTPOLE.format(budget=0.12))
-    assert run_es(["-f", "test.ini", "-s", "3"], str(straight)).returncode == 0
+    straight, stopped = straight_and_interrupted(tmp_path, "stopped")
 
     # its own process group, as a terminal's: Ctrl-C reaches the workers too
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3",
@@ -144,8 +150,7 @@ def test_ctrl_c_stops_after_the_generation_with_files_written_and_resumes_exactl
 
     resumed = run_es(["-f", "test.ini", "-s", "3"], str(stopped))
     assert resumed.returncode == 0, resumed.stderr
-    for name in ("statS3.npy", "bestgS3.npy", "centroidS3.npy"):
-        assert (stopped / name).read_bytes() == (straight / name).read_bytes(), name
+    assert_same_files(stopped, straight)
 
 
 def test_sigterm_stops_a_run_whose_ctrl_c_is_ignored(tmp_path):
