@@ -4,6 +4,7 @@ import pickle
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -57,7 +58,8 @@ def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
     deadline = time.time() + 120
     while not checkpoint.exists() and time.time() < deadline:
         time.sleep(0.05)
-    workers = [p for p in children(process.pid) if "spawn_main" in open(f"/proc/{p}/cmdline").read()]
+    # the children but multiprocessing's resource tracker (forked workers have es.py's command line)
+    workers = [p for p in children(process.pid) if "resource_tracker" not in open(f"/proc/{p}/cmdline").read()]
     assert len(workers) >= 2, workers
     os.kill(workers[0], signal.SIGKILL)
     out, err = process.communicate(timeout=60)
@@ -118,3 +120,25 @@ def test_jobs_and_results_survive_their_compact_form():
     assert [(r.fitness, r.steps, r.seconds) for _, r in back] == [(1.5, 10, 0.25), (-2.0, 3, 0.5)]
     assert back[0][1].norm_stats is None
     assert [np.asarray(x).tobytes() for x in back[1][1].norm_stats] == [np.asarray(x).tobytes() for x in stats]
+
+
+def test_workers_fork_unless_a_thread_runs_and_write_the_same_bytes_either_way(tmp_path):
+    from evorobotpy import api, evaluation
+    options = dict(maxmsteps=0.02, samplesize=10, ntrials=3, nttrials=3, nhiddens=5, out_type=3,
+                   winit=1, normalize=1, action_noise=1)
+    assert evaluation.start_method() == "fork"
+    api.evolve("CartPole-v1", seed=2, outdir=str(tmp_path), workers=2, **options)
+    forked = [(tmp_path / name).read_bytes() for name in ("statS2.npy", "bestgS2.npy", "centroidS2.npy")]
+    for name in os.listdir(tmp_path):
+        os.remove(tmp_path / name)
+    release = threading.Event()
+    thread = threading.Thread(target=release.wait)
+    thread.start()
+    try:
+        assert evaluation.start_method() == "spawn"    # forking a threaded process is unsafe
+        api.evolve("CartPole-v1", seed=2, outdir=str(tmp_path), workers=2, **options)
+    finally:
+        release.set()
+        thread.join()
+    spawned = [(tmp_path / name).read_bytes() for name in ("statS2.npy", "bestgS2.npy", "centroidS2.npy")]
+    assert forked == spawned
