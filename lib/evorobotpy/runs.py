@@ -53,24 +53,24 @@ class StopRequests:
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.requested, self.previous = None, {}
 
-    def __enter__(self):
+    def __enter__(self) -> "StopRequests":
         if threading.current_thread() is threading.main_thread():
             for signum in self.SIGNALS:
                 if signal.getsignal(signum) is not signal.SIG_IGN:
                     self.previous[signum] = signal.signal(signum, self.handle)
         return self
 
-    def handle(self, signum, frame):
+    def handle(self, signum: int, frame) -> None:
         if self.requested is not None:
             raise KeyboardInterrupt
         self.requested = signal.Signals(signum)
         print(f"{self.requested.name}: stopping at the end of this generation "
               f"(again to stop now, losing it)", file=sys.stderr, flush=True)
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc) -> None:
         for signum, handler in self.previous.items():
             signal.signal(signum, handler)
         self.previous = {}
