@@ -303,3 +303,40 @@ def test_evolution_envs_are_deterministic_for_a_seed():
     (obs1, r1), (obs2, r2) = rollout(), rollout()
     np.testing.assert_array_equal(obs1, obs2)
     assert r1 == r2
+
+
+def stale_contacts_after_a_fall(env, reset):
+    """Contact points PyBullet holds right after `reset()` follows an episode that ended
+    on the floor (a fresh environment holds none after its first reset)."""
+    u = env.unwrapped
+    env.reset(seed=3)
+    assert u._p.getContactPoints() == ()
+    for action in np.random.default_rng(0).uniform(-1, 1, (20,) + env.action_space.shape):
+        if env.step(action)[2]:
+            break
+    assert len(u._p.getContactPoints()) > 0
+    reset()
+    return u._p.getContactPoints()
+
+
+@pytest.mark.parametrize("robot", ["Hopper", "Walker2D", "HalfCheetah", "Ant"])
+def test_an_episode_starts_without_the_contacts_of_the_one_before(robot):
+    """Left over, they warm-start the first solves and made an episode's score depend on
+    the episode before it (so on which worker ran what): now an episode after a fall is
+    the first episode of a fresh environment, step for step."""
+    env, fresh = make(robot), make(robot)
+    assert stale_contacts_after_a_fall(env, lambda: env.reset(seed=3)) == ()
+    fresh.reset(seed=3)
+    actions = np.random.default_rng(2).uniform(-1, 1, (30,) + env.action_space.shape)
+    np.testing.assert_array_equal([env.step(a)[0] for a in actions], [fresh.step(a)[0] for a in actions])
+    env.close()
+    fresh.close()
+
+
+def test_es_episodes_of_a_stock_locomotor_start_without_old_contacts(tmp_path):
+    from evorobotpy import config as configuration, problems
+    ini = tmp_path / "stock.ini"
+    ini.write_text("[ADAPT]\nenvironment = HopperBulletEnv-v0\n[POLICY]\nmaxsteps = 1000\n")
+    policy = problems.make_policy(configuration.load(str(ini)))
+    policy.seed_episodes(3)
+    assert stale_contacts_after_a_fall(policy.env, policy.start_episode) == ()

@@ -184,9 +184,14 @@ class GymPolicy(Policy):
     def action(self) -> np.ndarray:
         return self.ac
 
-    def episode(self, trial: int, watcher) -> tuple:
+    def start_episode(self) -> np.ndarray:
+        """The first observation: the environment reset (seeded on the first episode)."""
         obs, _ = self.env.reset(seed=self._next_seed)
         self._next_seed = None
+        return obs
+
+    def episode(self, trial: int, watcher) -> tuple:
+        obs = self.start_episode()
         self.net.resetNet()
         total, steps = 0.0, 0
         while steps < self.maxsteps:
@@ -216,7 +221,18 @@ class GymPolicyDiscr(GymPolicy):
 
 
 class BulletPolicy(GymPolicy):
-    """PyBullet locomotors: Box actions that the robot clips to [-1, 1] itself."""
+    """PyBullet locomotors: Box actions that the robot clips to [-1, 1] itself. Each
+    episode starts without the contacts PyBullet kept from the one before (evobullet's
+    environments do this in their reset; the stock ones are helped here), so that an
+    episode's numbers do not depend on which episode a worker ran before it."""
+
+    def start_episode(self) -> np.ndarray:
+        obs = super().start_episode()
+        env = self.env.unwrapped
+        if not getattr(env, "forgets_contacts", False) and hasattr(getattr(env, "robot", None), "robot_body"):
+            from evobullet.locomotion import forget_contacts
+            forget_contacts(env)
+        return obs
 
 
 class ErPolicy(Policy):

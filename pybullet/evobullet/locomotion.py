@@ -53,18 +53,42 @@ def wrap_angle(angle):
     return float(np.arctan2(np.sin(angle), np.cos(angle)))
 
 
+FAR_AWAY = (0.0, 0.0, 1.0e4)   # metres: no contact can survive a move there
+
+
+def forget_contacts(env):
+    """Drop the contact points PyBullet keeps from the previous episode.
+
+    The stock reset restores the saved start state and re-draws the joints, but the
+    contact manifolds of the last step before it survive, with the impulses that warm-
+    start the next solve: the first steps of an episode then depend on how the episode
+    before it ended (measured: one hopper episode scored 24.67 or 24.50 depending on its
+    predecessor), so results depended on the order in which a worker ran its episodes.
+    Lifting the robot out of reach and back, with a collision pass in between, frees
+    the manifolds: every episode starts as the first one of a fresh environment, and
+    positions and velocities are set back exactly."""
+    bullet, part = env._p, env.robot.robot_body
+    body = part.bodies[part.bodyIndex]   # the robot alone: an MJCF file may bring a floor too
+    position, orientation = bullet.getBasePositionAndOrientation(body)
+    bullet.resetBasePositionAndOrientation(body, FAR_AWAY, orientation)
+    bullet.performCollisionDetection()
+    bullet.resetBasePositionAndOrientation(body, position, orientation)
+
+
 class EvolutionStepMixin:
     """Physics step shared by the evolution-friendly envs; subclasses define
     ``reward_terms(action, progress)`` (a dict of named terms that sum to the
     reward) and ``has_fallen()``."""
 
     reward_summary = ""
+    forgets_contacts = True   # reset() calls forget_contacts
     # Whether has_fallen() sees the feet contacts of the step before (the reference's
     # half-cheetah) or of this step.
     falls_on_previous_contacts = False
 
     def reset(self, seed=None, options=None):
         _, info = super().reset(seed=seed, options=options)
+        forget_contacts(self)
         # The stock reset reads the part positions before PyBullet has refreshed them
         # after the joints were re-drawn, so its start potential is off and the first
         # step's progress with it. Read the state again now that it is current.
