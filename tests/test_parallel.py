@@ -106,20 +106,20 @@ def test_workers_are_pinned_to_distinct_cores_only_when_there_are_enough():
     assert worker_cores(len(cores) + 1) == [None] * (len(cores) + 1)
 
 
-def test_jobs_and_results_survive_their_compact_form():
-    from evorobotpy.evaluation import (Job, Result, pack_jobs, pack_results, unpack_jobs,
-                                       unpack_results)
+def test_jobs_survive_their_compact_form():
+    from evorobotpy.evaluation import Job, pack_jobs, unpack_jobs
     jobs = [Job(3, 7, params=np.arange(4.0)), Job(1, 11, pair=(5, 2, -1.0)), Job(1, 12, pair=(5, 3, 1.0))]
     back = unpack_jobs(pickle.loads(pickle.dumps(pack_jobs(jobs))))
     assert [(j.ntrials, j.seed, j.pair) for j in back] == [(j.ntrials, j.seed, j.pair) for j in jobs]
     assert back[0].params.tobytes() == jobs[0].params.tobytes() and back[1].params is None
-    stats = (np.ones(2), np.full(2, 2.0), 3.0)
-    results = [Result(1.5, 10, None, 0.25), Result(-2.0, 3, stats, 0.5)]
-    back = unpack_results(pickle.loads(pickle.dumps(pack_results([4, 9], results))))
-    assert [index for index, _ in back] == [4, 9]
-    assert [(r.fitness, r.steps, r.seconds) for _, r in back] == [(1.5, 10, 0.25), (-2.0, 3, 0.5)]
-    assert back[0][1].norm_stats is None
-    assert [np.asarray(x).tobytes() for x in back[1][1].norm_stats] == [np.asarray(x).tobytes() for x in stats]
+
+
+def test_batch_plan_takes_every_job_once_the_long_one_first():
+    from evorobotpy.evaluation import Job, batch_plan
+    jobs = [Job(3, 0)] + [Job(1, i) for i in range(1, 41)]
+    plan = batch_plan(jobs, workers=2)
+    assert plan[0] == [0] and sorted(i for batch in plan for i in batch) == list(range(41))
+    assert len(plan[1]) > len(plan[-1]) == 1
 
 
 def test_workers_fork_unless_a_thread_runs_and_write_the_same_bytes_either_way(tmp_path):
@@ -142,3 +142,23 @@ def test_workers_fork_unless_a_thread_runs_and_write_the_same_bytes_either_way(t
         thread.join()
     spawned = [(tmp_path / name).read_bytes() for name in ("statS2.npy", "bestgS2.npy", "centroidS2.npy")]
     assert forked == spawned
+
+
+def test_workers_end_when_the_master_is_killed(tmp_path):
+    write_ini(str(tmp_path), CARTPOLE.format(budget=5))
+    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1",
+                                "-w", "2"], cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    checkpoint = tmp_path / "checkpointS1.npz"
+    deadline = time.time() + 120
+    while not checkpoint.exists() and time.time() < deadline:
+        time.sleep(0.05)
+    workers = [p for p in children(process.pid) if "resource_tracker" not in open(f"/proc/{p}/cmdline").read()]
+    assert len(workers) >= 2, workers
+    process.kill()
+    process.wait()
+    deadline = time.time() + 10
+    while any(os.path.exists(f"/proc/{p}") for p in workers) and time.time() < deadline:
+        time.sleep(0.1)
+    left = [p for p in workers if os.path.exists(f"/proc/{p}")
+            and open(f"/proc/{p}/stat").read().split()[2] != "Z"]
+    assert left == [], "orphaned workers"

@@ -10,9 +10,10 @@ Every job runs through `run_job`, whichever evaluator runs it, and the caller fo
 results in job order: the numbers are the same for any number of workers.
 
 Worker processes get a generation's perturbation matrix through shared memory (the
-master has drawn it anyway), each evaluation's job list once, as arrays, and then only
-the indices of each batch; results come back as arrays. Per generation the master
-pickles a few arrays, not hundreds of objects.
+master has drawn it anyway) and each evaluation's job list in one message, then take
+its batches themselves, one at a time, from a counter they share, and write each job's
+figures into a shared results array: the master pickles a few arrays per evaluation and
+is not woken for every batch.
 """
 import collections
 import dataclasses
@@ -118,33 +119,30 @@ def unpack_jobs(packed: dict) -> list:
     return jobs
 
 
-def pack_results(indices: list, results: list) -> tuple:
-    return (indices, np.array([r.fitness for r in results], dtype=np.float64),
-            np.array([r.steps for r in results], dtype=np.int64),
-            np.array([r.seconds for r in results], dtype=np.float64),
-            {k: r.norm_stats for k, r in enumerate(results) if r.norm_stats is not None})
+RESULT_COLUMNS = 3   # fitness, steps, seconds: one row per job in the shared results
 
 
-def unpack_results(packed: tuple) -> list:
-    indices, fitness, steps, seconds, stats = packed
-    return [(index, Result(float(fitness[k]), int(steps[k]), stats.get(k), float(seconds[k])))
-            for k, index in enumerate(indices)]
-
-
-class SharedNoise:
-    """The master's copy of a generation's perturbation matrix in shared memory, so that
-    workers read the rows they need instead of redrawing the matrix each."""
+class SharedArray:
+    """A float64 array of the master's in shared memory (grown when a bigger one is
+    asked for), which workers open by name: the generation's perturbation matrix, read
+    by the workers, and its results, written by them."""
 
     def __init__(self):
         self.block = None
 
-    def publish(self, noise: np.ndarray) -> tuple:
-        """Copy `noise` into the block (grown if needed); (name, shape) for the workers."""
-        if self.block is None or self.block.size < noise.nbytes:
+    def array(self, shape: tuple) -> tuple:
+        """(the array, (name, shape) for the workers)."""
+        nbytes = 8 * int(np.prod(shape))
+        if self.block is None or self.block.size < nbytes:
             self.close()
-            self.block = shared_memory.SharedMemory(create=True, size=max(noise.nbytes, 8))
-        np.ndarray(noise.shape, dtype=np.float64, buffer=self.block.buf)[...] = noise
-        return self.block.name, noise.shape
+            self.block = shared_memory.SharedMemory(create=True, size=max(nbytes, 8))
+        return np.ndarray(shape, dtype=np.float64, buffer=self.block.buf), (self.block.name, shape)
+
+    def publish(self, values: np.ndarray) -> tuple:
+        """A copy of `values` in the block; (name, shape) for the workers."""
+        array, ref = self.array(values.shape)
+        array[...] = values
+        return ref
 
     def close(self) -> None:
         if self.block is not None:
@@ -153,13 +151,13 @@ class SharedNoise:
             self.block = None
 
 
-class SharedNoiseView:
-    """A worker's read-only view of the master's SharedNoise block."""
+class SharedArrayView:
+    """A worker's view of one of the master's SharedArray blocks."""
 
     def __init__(self):
         self.block, self.name = None, None
 
-    def view(self, name: str, shape: tuple) -> np.ndarray:
+    def view(self, name: str, shape: tuple, writeable: bool = False) -> np.ndarray:
         if name != self.name:
             self.close()
             # workers share the master's resource tracker, which unlinks the
@@ -167,7 +165,7 @@ class SharedNoiseView:
             self.block = shared_memory.SharedMemory(name=name)
             self.name = name
         array = np.ndarray(shape, dtype=np.float64, buffer=self.block.buf)
-        array.flags.writeable = False
+        array.flags.writeable = writeable
         return array
 
     def close(self) -> None:
@@ -209,27 +207,37 @@ def worker_cores(workers: int) -> list:
     return cores[:workers] if workers <= len(cores) else [None] * workers
 
 
-def _worker_main(connection, config, core=None):
+def next_message(connection, master: int) -> tuple:
+    """The master's next message; EOFError once the master has died. (A forked worker
+    holds copies of other workers' pipe ends, so a killed master's pipes may never read
+    as closed: its process id is checked as well.)"""
+    while not connection.poll(1.0):
+        if os.getppid() != master:
+            raise EOFError
+    return connection.recv()
+
+
+def _worker_main(connection, config, core=None, next_batch=None, master=None):
     # Ctrl-C reaches the whole process group: the master decides when its workers stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    shared, jobs = SharedNoiseView(), []
+    noise_view, results_view = SharedArrayView(), SharedArrayView()
     if core is not None:
         os.sched_setaffinity(0, {core})
     try:
         policy = problems.make_policy(config)
         context, scratch = None, Scratch(policy.nparams)
         while True:
-            message = connection.recv()
-            if message[0] == "batch":     # indices into the evaluation's job list
-                indices = message[1]
-                connection.send(("results", pack_results(
-                    indices, [run_job(policy, jobs[i], context, scratch) for i in indices])))
-            elif message[0] == "jobs":
-                jobs = unpack_jobs(message[1])
+            message = next_message(connection, master)
+            if message[0] == "run":
+                _, packed, batches, results = message
+                jobs = unpack_jobs(packed)
+                stats = run_batches(policy, jobs, batches, context, scratch, next_batch,
+                                    results_view.view(*results, writeable=True))
+                connection.send(("done", stats))
             elif message[0] == "context":
                 context, noise = message[1], message[2]
                 if noise is not None:
-                    context = dataclasses.replace(context, noise=shared.view(*noise))
+                    context = dataclasses.replace(context, noise=noise_view.view(*noise))
                 policy.set_normalization_vector(context.normvector)
             else:
                 return
@@ -238,7 +246,27 @@ def _worker_main(connection, config, core=None):
     except BaseException as err:   # report anything, then stop: the master ends the run
         connection.send(("error", f"{type(err).__name__}: {err}", traceback.format_exc()))
     finally:
-        shared.close()
+        noise_view.close()
+        results_view.close()
+
+
+def run_batches(policy, jobs, batches, context, scratch, next_batch, results) -> dict:
+    """Take the evaluation's batches one at a time, whichever is next (`next_batch`: the
+    counter all workers share), until none is left; each job's fitness, steps and
+    seconds go to its row of `results`, and the normalisation statistics it gathered
+    (rare: 1 episode in 100) are returned by job index."""
+    stats = {}
+    while True:
+        with next_batch.get_lock():
+            k = next_batch.value
+            next_batch.value = k + 1
+        if k >= len(batches):
+            return stats
+        for i in batches[k]:
+            result = run_job(policy, jobs[i], context, scratch)
+            results[i] = (result.fitness, result.steps, result.seconds)
+            if result.norm_stats is not None:
+                stats[i] = result.norm_stats
 
 
 HELD_BATCHES = 2
@@ -281,6 +309,14 @@ class Batches:
         return batch, 1
 
 
+def batch_plan(jobs: list, workers: int) -> list:
+    """The batches of `jobs` (lists of job indices) in the order workers take them."""
+    batches, plan = Batches(jobs, workers), []
+    while batches:
+        plan.append([index for index, _ in batches.next()[0]])
+    return plan
+
+
 def dispatch(jobs: list, workers: int, give, returned) -> list:
     """Run `jobs` on `workers` workers: give(worker, batch) hands a batch over and
     returned(busy workers) waits for one batch back. A worker holds up to two batches,
@@ -321,38 +357,43 @@ def start_method() -> str:
 
 
 class ProcessEvaluator:
-    """Long-lived worker processes, each with its own environment and network."""
+    """Long-lived worker processes, each with its own environment and network.
+
+    Per evaluation the master sends every worker the same message: the job list, its
+    batches and the name of the shared results array. The workers then take the
+    batches one by one through a shared counter, with no message in between, and each
+    says once that it is done: the master does not wake up, and take a core from a
+    worker, for every batch."""
 
     def __init__(self, config, workers):
         context = multiprocessing.get_context(start_method())
         # started now, so that forked workers inherit it rather than start their own,
-        # which would unlink the shared perturbations when a worker exits
+        # which would unlink the shared arrays when a worker exits
         resource_tracker.ensure_running()
+        self.next_batch = context.Value("q", 0)
         self.connections, self.processes = [], []
         for core in worker_cores(workers):
             mine, theirs = context.Pipe()
-            process = context.Process(target=_worker_main, args=(theirs, config, core), daemon=True)
+            process = context.Process(target=_worker_main,
+                                      args=(theirs, config, core, self.next_batch, os.getpid()), daemon=True)
             process.start()
             theirs.close()
             self.connections.append(mine)
             self.processes.append(process)
-        self.shared = SharedNoise()
+        self.noise, self.results = SharedArray(), SharedArray()
 
     def set_context(self, context: Context) -> None:
-        noise = None if context.noise is None else self.shared.publish(context.noise)
+        noise = None if context.noise is None else self.noise.publish(context.noise)
         self._send_all(("context", dataclasses.replace(context, noise=None), noise))
 
     def _send_all(self, message):
         """One pickling for every worker."""
         blob = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
-        for connection in self.connections:
-            self._send(connection, blob)
-
-    def _send(self, connection, blob):
-        try:
-            connection.send_bytes(blob)
-        except (BrokenPipeError, ConnectionResetError, EOFError):
-            self._failed(self.connections.index(connection))
+        for worker, connection in enumerate(self.connections):
+            try:
+                connection.send_bytes(blob)
+            except (BrokenPipeError, ConnectionResetError, EOFError):
+                self._failed(worker)
 
     def _failed(self, worker, detail=None):
         process = self.processes[worker]
@@ -363,25 +404,32 @@ class ProcessEvaluator:
                           f"is kept: run the same command to resume")
 
     def run(self, jobs: list) -> list:
-        if jobs:
-            self._send_all(("jobs", pack_jobs(jobs)))
-        return dispatch(jobs, len(self.connections), self._give, self._returned)
+        if not jobs:
+            return []
+        results, ref = self.results.array((len(jobs), RESULT_COLUMNS))
+        self.next_batch.value = 0
+        self._send_all(("run", pack_jobs(jobs), batch_plan(jobs, len(self.connections)), ref))
+        stats = {}
+        for worker_stats in self._all_done():
+            stats.update(worker_stats)
+        return [Result(float(fitness), int(steps), stats.get(i), float(seconds))
+                for i, (fitness, steps, seconds) in enumerate(results.tolist())]
 
-    def _give(self, worker, batch):
-        self._send(self.connections[worker], pickle.dumps(("batch", [index for index, _ in batch]),
-                                                          protocol=pickle.HIGHEST_PROTOCOL))
-
-    def _returned(self, busy):
-        """(worker, [(index, result), ...]) of the next batch back from one of `busy`."""
-        connection = multiprocessing.connection.wait([self.connections[w] for w in busy])[0]
-        worker = self.connections.index(connection)
-        try:
-            message = connection.recv()
-        except (EOFError, ConnectionResetError):
-            self._failed(worker)
-        if message[0] == "error":
-            self._failed(worker, message[1])
-        return worker, unpack_results(message[1])
+    def _all_done(self) -> list:
+        """The statistics each worker gathered, once all have said they are done."""
+        waiting, gathered = dict(enumerate(self.connections)), []
+        while waiting:
+            for connection in multiprocessing.connection.wait(list(waiting.values())):
+                worker = self.connections.index(connection)
+                try:
+                    message = connection.recv()
+                except (EOFError, ConnectionResetError):
+                    self._failed(worker)
+                if message[0] == "error":
+                    self._failed(worker, message[1])
+                gathered.append(message[1])
+                del waiting[worker]
+        return gathered
 
     def close(self) -> None:
         for connection in self.connections:
@@ -394,4 +442,5 @@ class ProcessEvaluator:
             if process.is_alive():
                 process.kill()
         self.connections, self.processes = [], []
-        self.shared.close()
+        self.noise.close()
+        self.results.close()
