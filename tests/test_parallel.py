@@ -49,24 +49,29 @@ def children(pid):
         return [int(p) for p in f.read().split()]
 
 
-def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
+def start_with_two_workers(tmp_path, **pipes):
+    """es.py on a long CartPole run with 2 workers, once its first checkpoint is written:
+    (the process, its workers' process ids)."""
     write_ini(str(tmp_path), CARTPOLE.format(budget=5))
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1",
-                                "-w", "2"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
-    checkpoint = tmp_path / "checkpointS1.npz"
+                                "-w", "2"], cwd=tmp_path, text=True, **pipes)
     deadline = time.time() + 120
-    while not checkpoint.exists() and time.time() < deadline:
+    while not (tmp_path / "checkpointS1.npz").exists() and time.time() < deadline:
         time.sleep(0.05)
     # the children but multiprocessing's resource tracker (forked workers have es.py's command line)
     workers = [p for p in children(process.pid) if "resource_tracker" not in open(f"/proc/{p}/cmdline").read()]
     assert len(workers) >= 2, workers
+    return process, workers
+
+
+def test_killed_worker_stops_the_run_with_a_clear_message(tmp_path):
+    process, workers = start_with_two_workers(tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     os.kill(workers[0], signal.SIGKILL)
     out, err = process.communicate(timeout=60)
     assert process.returncode == 2, out + err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert "worker" in err and "died" in err and "resume" in err
-    state = np.load(checkpoint)
+    state = np.load(tmp_path / "checkpointS1.npz")
     assert int(state["generation"]) >= 1 and state["theta"].size > 0
 
 
@@ -145,15 +150,7 @@ def test_workers_fork_unless_a_thread_runs_and_write_the_same_bytes_either_way(t
 
 
 def test_workers_end_when_the_master_is_killed(tmp_path):
-    write_ini(str(tmp_path), CARTPOLE.format(budget=5))
-    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1",
-                                "-w", "2"], cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    checkpoint = tmp_path / "checkpointS1.npz"
-    deadline = time.time() + 120
-    while not checkpoint.exists() and time.time() < deadline:
-        time.sleep(0.05)
-    workers = [p for p in children(process.pid) if "resource_tracker" not in open(f"/proc/{p}/cmdline").read()]
-    assert len(workers) >= 2, workers
+    process, workers = start_with_two_workers(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     process.kill()
     process.wait()
     deadline = time.time() + 10
