@@ -25,8 +25,8 @@ import signal
 import sys
 import threading
 import time
-from multiprocessing import resource_tracker, shared_memory
 import traceback
+from multiprocessing import resource_tracker, shared_memory
 
 import numpy as np
 
@@ -217,7 +217,9 @@ def next_message(connection, master: int) -> tuple:
     return connection.recv()
 
 
-def _worker_main(connection, config, core=None, next_batch=None, master=None):
+def _worker_main(connection, config, core, next_batch, master):
+    """A worker's life: `core` to pin it to (or None), `next_batch` the shared counter of
+    batches taken, `master` the master's process id."""
     # Ctrl-C reaches the whole process group: the master decides when its workers stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     noise_view, results_view = SharedArrayView(), SharedArrayView()
