@@ -44,6 +44,43 @@ def test_two_workers_write_the_same_bytes_as_one(tmp_path):
     assert np.any(normalisation != np.repeat([0.0, 1.0], 4)), "no statistics were gathered"
 
 
+HOPPER = """[ADAPT]
+environment = evorobotpy/HopperBulletEnv-v0
+import = evobullet
+maxmsteps = 0.03
+sampleSize = 20
+wdecay = 1
+[POLICY]
+ntrials = 1
+nttrials = 3
+maxsteps = 1000
+nhiddens = 50
+bias = 1
+afunction = 2
+out_type = 3
+winit = 1
+action_noise = 1
+action_noise_range = 0.01
+normalize = 1
+clip = 1
+"""
+
+
+def test_two_workers_write_the_same_bytes_as_one_on_a_pybullet_robot(tmp_path):
+    """Which worker runs which episode depends on timing, so this holds only because an
+    episode does not depend on the one its worker ran before (PyBullet kept the last
+    contacts across a reset: this run, seed 1, then differed in 2 runs out of 6)."""
+    outputs = {}
+    for workers in (1, 2):
+        folder = tmp_path / f"w{workers}"
+        folder.mkdir()
+        write_ini(str(folder), HOPPER)
+        result = run_es(["-f", "test.ini", "-s", "1", "-w", workers], str(folder))
+        assert result.returncode == 0, result.stderr
+        outputs[workers] = [(folder / name).read_bytes() for name in ("statS1.npy", "bestgS1.npy")]
+    assert outputs[1] == outputs[2]
+
+
 def children(pid):
     with open(f"/proc/{pid}/task/{pid}/children") as f:
         return [int(p) for p in f.read().split()]
