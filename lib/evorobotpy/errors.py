@@ -1,6 +1,7 @@
-"""The one exception type for mistakes a user can fix (bad flags, .ini options, files).
+"""What a command line reports in one line, never as a traceback: mistakes a user can
+fix (bad flags, .ini options, files: exit status 2) and runs stopped on request.
 
-es.py catches it once and prints its message as a single line on stderr, exit status 2.
+es.py catches them once and prints the message on stderr.
 """
 
 
