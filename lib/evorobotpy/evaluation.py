@@ -348,11 +348,12 @@ def dispatch(jobs: list, workers: int, give, returned) -> list:
 
 
 def start_method() -> str:
-    """How workers start: forked on Linux while this process has no other thread (a
-    worker then starts in milliseconds, with the modules already imported: on 2 cores
-    this took 5% off a 20 M-step xdpole run), otherwise spawned, a fresh interpreter
-    that imports everything again (safe with threads, and on macOS). Workers build their
-    own environment and network from the config either way, so numbers do not change."""
+    """How workers start: forked on Linux while this process has no other thread (the
+    modules are already imported: bench_parallel.py has two xdpole workers through their
+    first job in 0.016 s forked against 0.244 s spawned), otherwise spawned, a fresh
+    interpreter that imports everything again (safe with threads, and on macOS). Workers
+    build their own environment and network from the config either way, so numbers do
+    not change."""
     if sys.platform.startswith("linux") and threading.active_count() == 1:
         return "fork"
     return "spawn"

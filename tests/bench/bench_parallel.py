@@ -9,7 +9,8 @@ CPU time the master process spends per generation with two workers. When
 the efficiency falls short with a small overhead, the episodes themselves ran slower in
 two processes at once (shared caches and memory), which the machinery cannot change.
 
-Two starting points: the .ini's random initial network (short episodes, where a
+First, per setting, how long two workers take to start and return one short job,
+forked and spawned (evaluation.start_method). Then two starting points: the .ini's random initial network (short episodes, where a
 generation is cheap and the machinery weighs most) and the folder's shipped centroid
 (a trained network: long episodes, where the time of a real run goes).
 
@@ -26,7 +27,7 @@ import time
 import numpy as np
 
 from evorobotpy import config as configuration
-from evorobotpy import evaluators, problems
+from evorobotpy import evaluation, evaluators, problems
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Salimans
 
@@ -85,6 +86,26 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
         evaluator.close()
 
 
+def start_up_seconds(cfg, method):
+    """Wall time from starting 2 workers (forked or spawned) to the result of one short
+    job: what a run waits before its first generation can go."""
+    policy = problems.make_policy(cfg)
+    policy.reset(1)
+    chosen = evaluation.start_method
+    evaluation.start_method = lambda: method
+    try:
+        start = time.perf_counter()
+        evaluator = evaluators.make_evaluator(cfg, policy, 2)
+    finally:
+        evaluation.start_method = chosen
+    try:
+        evaluator.set_context(evaluation.Context(1, normvector=policy.normvector.copy() if policy.normalize else None))
+        evaluator.run([evaluation.Job(1, 1, params=policy.params.copy())])
+        return time.perf_counter() - start
+    finally:
+        evaluator.close()
+
+
 def main():
     generations = int(sys.argv[1]) if len(sys.argv) > 1 else 3
     chosen = sys.argv[2:] or [folder for folder, _ in SETTINGS]
@@ -93,6 +114,8 @@ def main():
             continue
         os.chdir(os.path.join(ROOT, folder))
         cfg = configuration.load(ini)
+        print(f"{folder:8s} 2 workers through their first job: {start_up_seconds(cfg, 'fork'):.3f} s forked, "
+              f"{start_up_seconds(cfg, 'spawn'):.3f} s spawned", flush=True)
         starts = [("initial", None)] + ([("trained", TRAINED)] if os.path.exists(TRAINED) else [])
         for label, trained in starts:
             serial, steps, serial_episodes, _ = seconds_per_generation(cfg, 1, generations, trained)
