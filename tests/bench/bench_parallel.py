@@ -10,8 +10,9 @@ the efficiency falls short with a small overhead, the episodes themselves ran sl
 two processes at once (shared caches and memory), which the machinery cannot change.
 
 First, per setting, how long two workers take to start and return one short job,
-forked and spawned (evaluation.start_method). Then two starting points: the .ini's random initial network (short episodes, where a
-generation is cheap and the machinery weighs most) and the folder's shipped centroid
+forked and spawned (evaluation.start_method). Then two starting points: the .ini's
+random initial network (short episodes, where a generation is cheap and the machinery
+weighs most) and the folder's shipped centroid
 (a trained network: long episodes, where the time of a real run goes).
 
     python3 tests/bench/bench_parallel.py [generations [folder ...]]
