@@ -229,9 +229,10 @@ class BulletPolicy(GymPolicy):
     def start_episode(self) -> np.ndarray:
         obs = super().start_episode()
         env = self.env.unwrapped
-        if not getattr(env, "forgets_contacts", False) and hasattr(getattr(env, "robot", None), "robot_body"):
-            from evobullet.locomotion import forget_contacts
-            forget_contacts(env)
+        if hasattr(getattr(env, "robot", None), "robot_body"):
+            from evobullet.locomotion import EvolutionStepMixin, forget_contacts
+            if not isinstance(env, EvolutionStepMixin):   # whose reset has done it
+                forget_contacts(env)
         return obs
 
 

@@ -81,7 +81,6 @@ class EvolutionStepMixin:
     reward) and ``has_fallen()``."""
 
     reward_summary = ""
-    forgets_contacts = True   # reset() calls forget_contacts
     # Whether has_fallen() sees the feet contacts of the step before (the reference's
     # half-cheetah) or of this step.
     falls_on_previous_contacts = False
