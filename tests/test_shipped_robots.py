@@ -69,7 +69,7 @@ ORIGINAL_LEVEL = {
     "xhopper": ("hopper.ini", 1750, 1),
     "xhalfcheetah": ("halfcheetah.ini", 1300, 1),
     "xant": ("ant.ini", 1600, None),
-    "xwalker": ("walker.ini", 630, None),
+    "xwalker": ("walker.ini", 630, 2),
     "xhumanoid": ("humanoid.ini", 1500, None),
     "xdpole": ("ErDpole.ini", 680, 1),
     "xpendulum": ("pendulum.ini", -160, 1),
