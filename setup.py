@@ -21,7 +21,7 @@ CXX_FLAGS = ["-std=c++17", "-O3", "-ffp-contract=off", "-Wall", "-Wno-unused-fun
 # GCC spreads the link-time step over the cores with =auto, which clang does not accept
 _CXX = os.environ.get("CXX") or sysconfig.get_config_var("CXX") or ""
 LINK_FLAGS = ["-O3", "-flto" if "clang" in _CXX else "-flto=auto"]
-INCLUDES = [numpy.get_include(), "lib/core", "lib/evonet", "lib/common", "lib/erdpole", "lib/robot-env"]
+INCLUDES = [numpy.get_include(), "lib/core", "lib/evonet", "lib/common", "lib/erdpole", "lib/robot-env", "lib/classic"]
 
 
 def cpp_module(name, pyx, sources=()):

@@ -2,9 +2,10 @@
 """evocore: the compiled core of evorobotpy in one extension module.
 
 It holds the one copy of every C++ class in the process (the network, the three Er
-tasks, the robot simulator) and their wrappers. Use it through the reference modules,
-which re-export it under the guide's names: `net` (PyEvonet), `ErDpole`, `ErDiscrim`,
-`ErPredprey` (PyErProblem each).
+tasks, the robot simulator, the twins of two Gymnasium environments) and their wrappers.
+Use it through the reference modules, which re-export it under the guide's names: `net`
+(PyEvonet), `ErDpole`, `ErDiscrim`, `ErPredprey` (PyErProblem each); es.py reaches the
+twins (ClassicTwinTask) through evorobotpy.classic_twins.
 """
 import warnings
 from types import MappingProxyType
@@ -26,3 +27,4 @@ include "dpole_wrapper.pxi"
 include "robotenv_decl.pxi"
 include "erdiscrim_wrapper.pxi"
 include "erpredprey_wrapper.pxi"
+include "classic_wrapper.pxi"

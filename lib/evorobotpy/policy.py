@@ -11,7 +11,7 @@ tasks, which read and write the same buffers and can run a whole episode in C++)
 import numpy as np
 
 import net
-from evorobotpy import seeding
+from evorobotpy import classic_twins, seeding
 from evorobotpy.errors import UsageError
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
@@ -168,7 +168,9 @@ class Policy:
 
 
 class GymPolicy(Policy):
-    """Gymnasium environments with continuous (Box) actions; actions are passed unclipped."""
+    """Gymnasium environments with continuous (Box) actions; actions are passed unclipped.
+    Episodes that nothing watches run in the environment's compiled twin when it has one
+    (classic_twins: Acrobot-v1, Pendulum-v1), with the same numbers."""
 
     def __init__(self, config, env, **kwargs):
         self.env = env
@@ -176,6 +178,13 @@ class GymPolicy(Policy):
         super().__init__(config, int(np.prod(env.observation_space.shape)), int(np.prod(space.shape)),
                          float(np.ravel(space.low)[0]), float(np.ravel(space.high)[0]), **kwargs)
         self._next_seed = None
+        self.twin = self._attach_twin()
+
+    def _attach_twin(self):   # -> classic_twins.ClassicTwin or None
+        twin = classic_twins.twin_for(self.env)
+        if twin is not None:
+            twin.attach(self.net, self.ob, self.ac)
+        return twin
 
     def seed_episodes(self, seed: int) -> None:
         super().seed_episodes(seed)
@@ -192,6 +201,8 @@ class GymPolicy(Policy):
 
     def episode(self, trial: int, watcher) -> tuple:
         obs = self.start_episode()
+        if self.twin is not None and watcher is None:
+            return self.twin.episode(obs, self.maxsteps)
         self.net.resetNet()
         total, steps = 0.0, 0
         while steps < self.maxsteps:
@@ -215,6 +226,7 @@ class GymPolicyDiscr(GymPolicy):
         Policy.__init__(self, config, int(np.prod(env.observation_space.shape)),
                         int(env.action_space.n), 0.0, 0.0, **kwargs)
         self._next_seed = None
+        self.twin = self._attach_twin()
 
     def action(self) -> int:
         return int(np.argmax(self.ac))

@@ -1,0 +1,198 @@
+// Compiled twins of two Gymnasium classic-control environments, Acrobot-v1 and
+// Pendulum-v1, for es.py's episodes that nothing watches: the network and the physics
+// advance in one C++ loop instead of a Python call per step.
+//
+// A twin must give Gymnasium's numbers to the last bit, so each expression below is
+// evaluated in the order and precision that Gymnasium's NumPy code uses:
+// - float64 throughout, except Pendulum's torque, which NumPy keeps in float32 (the
+//   action buffer's type) wherever it meets a Python constant;
+// - x**2 on a NumPy scalar calls the C library's pow (powf in float32), which does not
+//   always round like x*x; the compiler would turn pow(x, 2) into x*x, so the calls go
+//   through pointers it cannot see through;
+// - the constants are Gymnasium's defaults (the Python side uses a twin only when the
+//   environment has them) and their products are folded as Python folds them.
+// The episode's start comes from Gymnasium's own reset (its generator), handed in.
+// tests/test_classic_twins.py compares steps and whole episodes with Gymnasium's.
+#pragma once
+#include <cmath>
+
+#include "task_buffers.h"
+
+namespace evo {
+
+namespace libm {
+// volatile: the compiler may not fold these into multiplications
+inline double (*volatile pow)(double, double) = ::pow;
+inline float (*volatile powf)(float, float) = ::powf;
+inline double sq(double x) { return pow(x, 2.0); }
+inline float sqf(float x) { return powf(x, 2.0f); }
+}  // namespace libm
+
+// Acrobot-v1: two links, torque -1, 0 or +1 at the middle joint (the largest of the three
+// outputs, the first one on a tie), RK4 over 0.2 s, -1 per step until the tip rises
+// above the base by one link length.
+struct Acrobot {
+    static constexpr int ninputs = 6, noutputs = 3;
+    static constexpr double pi = M_PI;
+    static constexpr double max_vel1 = 4 * pi, max_vel2 = 9 * pi;
+    static constexpr double dt = 0.2;
+
+    double s[4] = {0, 0, 0, 0};   // theta1, theta2, dtheta1, dtheta2
+    bool terminated = false;
+
+    // d/dt of (theta1, theta2, dtheta1, dtheta2) under torque a (Sutton and Barto's book
+    // equations; unit masses and lengths, centres of mass at 0.5, inertia 1, g 9.8)
+    static void derivatives(const double* y, double a, double* dy) {
+        const double theta1 = y[0], theta2 = y[1], dtheta1 = y[2], dtheta2 = y[3];
+        const double c2 = std::cos(theta2), s2 = std::sin(theta2);
+        const double d1 = ((0.25 + (1.25 + 1.0 * c2)) + 1.0) + 1.0;
+        const double d2 = (0.25 + 0.5 * c2) + 1.0;
+        const double phi2 = 4.9 * std::cos((theta1 + theta2) - pi / 2.0);
+        const double phi1 = (((-0.5 * libm::sq(dtheta2)) * s2 - ((1.0 * dtheta2) * dtheta1) * s2)
+                             + (1.5 * 9.8) * std::cos(theta1 - pi / 2)) + phi2;
+        const double ddtheta2 = (((a + d2 / d1 * phi1) - (0.5 * libm::sq(dtheta1)) * s2) - phi2)
+                                / (1.25 - libm::sq(d2) / d1);
+        const double ddtheta1 = -(d2 * ddtheta2 + phi1) / d1;
+        dy[0] = dtheta1;
+        dy[1] = dtheta2;
+        dy[2] = ddtheta1;
+        dy[3] = ddtheta2;
+    }
+
+    static double wrap(double x, double lo, double hi) {
+        const double range = hi - lo;
+        while (x > hi) x = x - range;
+        while (x < lo) x = x + range;
+        return x;
+    }
+
+    // Python's min(max(x, lo), hi): a NaN stays NaN
+    static double bound(double x, double lo, double hi) {
+        double r = x;
+        if (lo > r) r = lo;
+        if (hi < r) r = hi;
+        return r;
+    }
+
+    static int largest(const float* out) {
+        int best = 0;   // numpy.argmax: the first NaN, else the first largest
+        for (int i = 0; i < noutputs; ++i) {
+            if (std::isnan(out[i])) return i;
+            if (out[i] > out[best]) best = i;
+        }
+        return best;
+    }
+
+    void write_obs(float* obs) const {
+        obs[0] = static_cast<float>(std::cos(s[0]));
+        obs[1] = static_cast<float>(std::sin(s[0]));
+        obs[2] = static_cast<float>(std::cos(s[1]));
+        obs[3] = static_cast<float>(std::sin(s[1]));
+        obs[4] = static_cast<float>(s[2]);
+        obs[5] = static_cast<float>(s[3]);
+    }
+
+    double step(const float* act, float* obs) {
+        const double torque = largest(act) - 1.0;
+        const double h = dt - 0, h2 = h / 2.0, h6 = h / 6.0;
+        double k1[4], k2[4], k3[4], k4[4], y[4];
+        derivatives(s, torque, k1);
+        for (int j = 0; j < 4; ++j) y[j] = s[j] + h2 * k1[j];
+        derivatives(y, torque, k2);
+        for (int j = 0; j < 4; ++j) y[j] = s[j] + h2 * k2[j];
+        derivatives(y, torque, k3);
+        for (int j = 0; j < 4; ++j) y[j] = s[j] + h * k3[j];
+        derivatives(y, torque, k4);
+        double next[4];
+        for (int j = 0; j < 4; ++j) next[j] = s[j] + h6 * (((k1[j] + 2 * k2[j]) + 2 * k3[j]) + k4[j]);
+        s[0] = wrap(next[0], -pi, pi);
+        s[1] = wrap(next[1], -pi, pi);
+        s[2] = bound(next[2], -max_vel1, max_vel1);
+        s[3] = bound(next[3], -max_vel2, max_vel2);
+        terminated = -std::cos(s[0]) - std::cos(s[1] + s[0]) > 1.0;
+        write_obs(obs);
+        return terminated ? 0.0 : -1.0;
+    }
+};
+
+// Pendulum-v1: swing a pendulum up with a torque clipped to [-2, 2]; each step costs
+// angle^2 + 0.1 speed^2 + 0.001 torque^2 (the angle from upright in [-pi, pi)), g 10,
+// unit mass and length, speed clipped to [-8, 8], 0.05 s per step, never terminates.
+struct Pendulum {
+    static constexpr int ninputs = 3, noutputs = 1;
+    static constexpr double pi = M_PI;
+    static constexpr double dt = 0.05;
+    static constexpr float max_torque = 2.0f;
+    static constexpr double max_speed = 8;
+
+    double s[2] = {0, 0};   // theta, dtheta
+    bool terminated = false;
+
+    // NumPy's % on floats: the sign of the divisor
+    static double remainder(double a, double b) {
+        double mod = std::fmod(a, b);
+        if (mod != 0) {
+            if ((b < 0) != (mod < 0)) mod += b;
+        } else {
+            mod = std::copysign(0.0, b);
+        }
+        return mod;
+    }
+
+    static double angle_normalize(double x) { return remainder(x + pi, 2 * pi) - pi; }
+
+    // numpy.clip: a NaN stays NaN
+    template <class T>
+    static T clip(T x, T lo, T hi) { return std::isnan(x) ? x : std::min(std::max(x, lo), hi); }
+
+    void write_obs(float* obs) const {
+        obs[0] = static_cast<float>(std::cos(s[0]));
+        obs[1] = static_cast<float>(std::sin(s[0]));
+        obs[2] = static_cast<float>(s[1]);
+    }
+
+    double step(const float* act, float* obs) {
+        const double th = s[0], thdot = s[1];
+        const float u = clip(act[0], -max_torque, max_torque);
+        const double costs = (libm::sq(angle_normalize(th)) + 0.1 * libm::sq(thdot))
+                             + static_cast<double>(0.001f * libm::sqf(u));
+        double newthdot = thdot + ((15.0 * std::sin(th)) + static_cast<double>(3.0f * u)) * dt;
+        newthdot = clip(newthdot, -max_speed, max_speed);
+        s[0] = th + newthdot * dt;
+        s[1] = newthdot;
+        write_obs(obs);
+        return -costs;
+    }
+};
+
+// A twin as a task of episode.h's run_episode: reset() goes back to the state and the
+// first observation set with start(), both from Gymnasium's reset (which draws the
+// state with its generator and may compute that observation in float32).
+template <class Env>
+struct ClassicTwin {
+    static constexpr int state_size = sizeof(Env::s) / sizeof(double);
+    Env env;
+    double start_state[state_size] = {};
+    float start_obs[Env::ninputs] = {};
+    TaskBuffers buf;
+
+    TaskBuffers& buffers() { return buf; }
+    void start(const double* state, const float* obs) {
+        for (int j = 0; j < state_size; ++j) start_state[j] = state[j];
+        for (int j = 0; j < Env::ninputs; ++j) start_obs[j] = obs[j];
+    }
+    void reset() {
+        for (int j = 0; j < state_size; ++j) env.s[j] = start_state[j];
+        for (int j = 0; j < Env::ninputs; ++j) buf.obs[j] = start_obs[j];
+        env.terminated = false;
+        *buf.done = 0;
+    }
+    double step() {
+        const double reward = env.step(buf.act, buf.obs);
+        *buf.done = env.terminated;
+        return reward;
+    }
+    bool done() const { return env.terminated; }
+};
+
+}  // namespace evo

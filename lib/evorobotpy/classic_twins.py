@@ -1,0 +1,69 @@
+"""When a Gymnasium environment may run its episodes in compiled code.
+
+Gymnasium's Acrobot-v1 and Pendulum-v1 spend most of an es.py run in NumPy calls on
+four or two numbers. evocore's ClassicTwinTask computes the same steps in C++, with the
+same operations in the same order, so a whole episode (network and physics) is one call
+and gives Gymnasium's numbers to the last bit (tests/test_classic_twins.py). A twin is
+used only for an environment exactly as gym.make builds it by default: the same class,
+its default constants, no rendering, and no wrapper but those that never change a
+number (the time limit is read from its wrapper). Anything else runs in Gymnasium.
+"""
+import numpy as np
+
+DEFAULTS = {   # the environment class's name: the constants the twin has compiled in
+    "AcrobotEnv": {"dt": 0.2, "LINK_LENGTH_1": 1.0, "LINK_LENGTH_2": 1.0, "LINK_MASS_1": 1.0,
+                   "LINK_MASS_2": 1.0, "LINK_COM_POS_1": 0.5, "LINK_COM_POS_2": 0.5,
+                   "LINK_MOI": 1.0, "MAX_VEL_1": 4 * np.pi, "MAX_VEL_2": 9 * np.pi,
+                   "AVAIL_TORQUE": [-1.0, 0.0, 1.0], "torque_noise_max": 0.0,
+                   "book_or_nips": "book"},
+    "PendulumEnv": {"dt": 0.05, "g": 10.0, "m": 1.0, "l": 1.0, "max_speed": 8,
+                    "max_torque": 2.0},
+}
+TWIN_NAMES = {"AcrobotEnv": "Acrobot-v1", "PendulumEnv": "Pendulum-v1"}
+NEUTRAL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
+
+
+class ClassicTwin:
+    """Runs a policy's episodes of one environment in its compiled twin."""
+
+    def __init__(self, env, task, time_limit):
+        self.env, self.task, self.time_limit = env, task, time_limit
+
+    def attach(self, net, ob: np.ndarray, ac: np.ndarray) -> None:
+        """The network's input and output buffers become the twin's observation and action."""
+        self.task.copyObs(ob)
+        self.task.copyAct(ac)
+        self.task.copyDone(np.zeros(1, dtype=np.int32))
+        self.net = net
+
+    def episode(self, first_obs, maxsteps: int) -> tuple:
+        """(return, steps) of the episode that Gymnasium's reset just started."""
+        if self.time_limit is not None:
+            maxsteps = min(maxsteps, self.time_limit)
+        core = self.env.unwrapped
+        total, steps, state = self.task.run_episode(self.net, core.state, first_obs, maxsteps)
+        core.state = state   # where Gymnasium's own steps would have left it
+        return total, steps
+
+
+def twin_for(env):   # -> ClassicTwin or None
+    """The compiled twin of `env` (as gym.make returned it), or None if it has none."""
+    core = env.unwrapped
+    cls = type(core)
+    defaults = DEFAULTS.get(cls.__name__)
+    if defaults is None or not cls.__module__.startswith("gymnasium.envs.classic_control."):
+        return None
+    if core.render_mode is not None or any(getattr(core, k, None) != v for k, v in defaults.items()):
+        return None
+    time_limit = None
+    layer = env
+    while layer is not core:
+        kind = type(layer).__name__
+        if kind not in NEUTRAL_WRAPPERS or type(layer).__module__.split(".")[0] != "gymnasium":
+            return None
+        if kind == "TimeLimit":
+            limit = layer._max_episode_steps
+            time_limit = limit if time_limit is None else min(time_limit, limit)
+        layer = layer.env
+    from evocore import ClassicTwinTask
+    return ClassicTwin(env, ClassicTwinTask(TWIN_NAMES[cls.__name__]), time_limit)
