@@ -18,7 +18,7 @@ from conftest import ROOT, run_es
 SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as in S<seed>.fit)
     ("xcartpole", "cartpole.ini", 11, None),
     *[("xcartpole", "cartpole.ini", seed, None) for seed in range(1, 11)],
-    ("xacrobot", "acrobot.ini", 1, None),
+    *[("xacrobot", "acrobot.ini", seed, None) for seed in range(1, 11)],
     *[("xmountaincarcontinuous", "mountaincarcontinuous.ini", seed, None) for seed in range(1, 11)],
     ("xpendulum", "pendulum.ini", 1, None),
     ("xbalancebot", "balancebot.ini", 1, None),
