@@ -20,7 +20,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     *[("xcartpole", "cartpole.ini", seed, None) for seed in range(1, 11)],
     *[("xacrobot", "acrobot.ini", seed, None) for seed in range(1, 11)],
     *[("xmountaincarcontinuous", "mountaincarcontinuous.ini", seed, None) for seed in range(1, 11)],
-    ("xpendulum", "pendulum.ini", 1, None),
+    *[("xpendulum", "pendulum.ini", seed, None) for seed in range(1, 11)],
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
     *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
@@ -72,8 +72,8 @@ ORIGINAL_LEVEL = {
     "xwalker": ("walker.ini", 630, 2),
     "xhumanoid": ("humanoid.ini", 1500, None),
     "xdpole": ("ErDpole.ini", 680, 1),
-    "xpendulum": ("pendulum.ini", -160, 1),
-    "xacrobot": ("acrobot.ini", -90, 1),
+    "xpendulum": ("pendulum.ini", -160, 5),
+    "xacrobot": ("acrobot.ini", -90, 5),
 }
 
 
