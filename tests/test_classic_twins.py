@@ -1,4 +1,5 @@
-"""The compiled twins of Acrobot-v1 and Pendulum-v1 give Gymnasium's numbers to the bit.
+"""The compiled twins of CartPole-v1, Acrobot-v1 and Pendulum-v1 give Gymnasium's numbers
+to the bit.
 
 Single steps from random states (with the float32 torques whose square NumPy rounds
 differently from a multiplication), whole es.py episodes of shipped and random networks
@@ -27,6 +28,8 @@ def registered(name):
 
 
 def random_start(name, rng):
+    if name == "CartPole-v1":   # near and beyond the bounds, so that both outcomes occur
+        return rng.uniform([-2.6, -3, -0.25, -4], [2.6, 3, 0.25, 4])
     if name == "Acrobot-v1":   # beyond the velocity bounds too, so that they clip
         return np.array([rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi),
                          rng.uniform(-14, 14), rng.uniform(-30, 30)])
@@ -34,6 +37,8 @@ def random_start(name, rng):
 
 
 def random_action(name, rng, i):
+    if name == "CartPole-v1":
+        return rng.standard_normal(2).astype(np.float32)
     if name == "Acrobot-v1":
         return rng.standard_normal(3).astype(np.float32)
     if i % 2:   # 13 significant bits: u**2 is a tie that powf and u*u may round apart
@@ -41,7 +46,7 @@ def random_action(name, rng, i):
     return rng.uniform(-3, 3, 1).astype(np.float32)   # clipped beyond +-2
 
 
-@pytest.mark.parametrize("name", ["Acrobot-v1", "Pendulum-v1"])
+@pytest.mark.parametrize("name", ["CartPole-v1", "Acrobot-v1", "Pendulum-v1"])
 def test_a_step_equals_gymnasiums(name):
     env = gym.make(name).unwrapped
     task, ob, ac = registered(name)
@@ -51,7 +56,9 @@ def test_a_step_equals_gymnasiums(name):
         state = random_start(name, rng)
         ac[:] = random_action(name, rng, i)
         env.state = state.copy()
-        obs, reward, terminated, _, _ = env.step(int(np.argmax(ac)) if name == "Acrobot-v1" else ac)
+        discrete = name != "Pendulum-v1"
+        env.steps_beyond_terminated = None   # CartPole: each step as the first after a reset
+        obs, reward, terminated, _, _ = env.step(int(np.argmax(ac)) if discrete else ac)
         task.set_state(state)
         twin_reward = task.step()
         assert ob.tobytes() == obs.tobytes(), (i, state, ac)
@@ -86,7 +93,8 @@ def rollouts(policy, genotype, seeds, collect):
     return out
 
 
-@pytest.mark.parametrize("folder, ini", [("xacrobot", "acrobot.ini"), ("xpendulum", "pendulum.ini")])
+@pytest.mark.parametrize("folder, ini", [("xcartpole", "cartpole.ini"), ("xacrobot", "acrobot.ini"),
+                                         ("xpendulum", "pendulum.ini")])
 @pytest.mark.parametrize("robot", ["shipped", "initial"])
 def test_es_episodes_equal_gymnasiums(folder, ini, robot, tmp_path):
     """Policy.rollout with the twin and with Gymnasium's steps in the Python loop: the same
@@ -125,7 +133,8 @@ def test_the_time_limit_and_the_ini_cap_an_episode(tmp_path):
     lambda: gym.make("Acrobot-v1", render_mode="rgb_array"),
     lambda: gym.make("Pendulum-v1", g=9.81),
     lambda: gym.wrappers.ClipAction(gym.make("Pendulum-v1")),
-    lambda: gym.make("CartPole-v1"),
+    lambda: gym.make("CartPole-v1", sutton_barto_reward=True),
+    lambda: gym.make("MountainCarContinuous-v0"),
 ])
 def test_no_twin_where_gymnasium_would_compute_other_numbers(make):
     assert classic_twins.twin_for(make()) is None

@@ -1,5 +1,5 @@
-// Compiled twins of two Gymnasium classic-control environments, Acrobot-v1 and
-// Pendulum-v1, for es.py's episodes that nothing watches: the network and the physics
+// Compiled twins of three Gymnasium classic-control environments, CartPole-v1,
+// Acrobot-v1 and Pendulum-v1, for es.py's episodes that nothing watches: the network and the physics
 // advance in one C++ loop instead of a Python call per step.
 //
 // A twin must give Gymnasium's numbers to the last bit, so each expression below is
@@ -15,7 +15,9 @@
 // tests/test_classic_twins.py compares steps and whole episodes with Gymnasium's.
 #pragma once
 #include <cmath>
+#include <string>
 
+#include "episode.h"
 #include "task_buffers.h"
 
 namespace evo {
@@ -27,6 +29,54 @@ inline float (*volatile powf)(float, float) = ::powf;
 inline double sq(double x) { return pow(x, 2.0); }
 inline float sqf(float x) { return powf(x, 2.0f); }
 }  // namespace libm
+
+// numpy.argmax: the first NaN, else the first of the largest
+inline int argmax(const float* out, int n) {
+    int best = 0;
+    for (int i = 0; i < n; ++i) {
+        if (std::isnan(out[i])) return i;
+        if (out[i] > out[best]) best = i;
+    }
+    return best;
+}
+
+// CartPole-v1: push the cart left or right (the larger of the two outputs, the first on
+// a tie) with 10 N; Euler steps of 0.02 s; +1 a step until the pole leans beyond 12
+// degrees or the cart leaves [-2.4, 2.4].
+struct CartPole {
+    static constexpr int ninputs = 4, noutputs = 2;
+    static constexpr double gravity = 9.8, masscart = 1.0, masspole = 0.1;
+    static constexpr double total_mass = masspole + masscart;
+    static constexpr double length = 0.5;   // half the pole's length
+    static constexpr double polemass_length = masspole * length;
+    static constexpr double force_mag = 10.0, tau = 0.02;
+    static constexpr double theta_threshold = 12 * 2 * M_PI / 360, x_threshold = 2.4;
+
+    double s[4] = {0, 0, 0, 0};   // x, x_dot, theta, theta_dot
+    bool terminated = false;
+
+    void write_obs(float* obs) const {
+        for (int j = 0; j < 4; ++j) obs[j] = static_cast<float>(s[j]);
+    }
+
+    double step(const float* act, float* obs) {
+        const double force = argmax(act, noutputs) == 1 ? force_mag : -force_mag;
+        const double x = s[0], x_dot = s[1], theta = s[2], theta_dot = s[3];
+        const double costheta = std::cos(theta), sintheta = std::sin(theta);
+        const double temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
+        const double thetaacc = (gravity * sintheta - costheta * temp)
+            / (length * (4.0 / 3.0 - masspole * (costheta * costheta) / total_mass));
+        const double xacc = temp - polemass_length * thetaacc * costheta / total_mass;
+        s[0] = x + tau * x_dot;
+        s[1] = x_dot + tau * xacc;
+        s[2] = theta + tau * theta_dot;
+        s[3] = theta_dot + tau * thetaacc;
+        terminated = s[0] < -x_threshold || s[0] > x_threshold || s[2] < -theta_threshold
+                     || s[2] > theta_threshold;
+        write_obs(obs);
+        return 1.0;   // the step that ends the episode scores too
+    }
+};
 
 // Acrobot-v1: two links, torque -1, 0 or +1 at the middle joint (the largest of the three
 // outputs, the first one on a tie), RK4 over 0.2 s, -1 per step until the tip rises
@@ -74,15 +124,6 @@ struct Acrobot {
         return r;
     }
 
-    static int largest(const float* out) {
-        int best = 0;   // numpy.argmax: the first NaN, else the first largest
-        for (int i = 0; i < noutputs; ++i) {
-            if (std::isnan(out[i])) return i;
-            if (out[i] > out[best]) best = i;
-        }
-        return best;
-    }
-
     void write_obs(float* obs) const {
         obs[0] = static_cast<float>(std::cos(s[0]));
         obs[1] = static_cast<float>(std::sin(s[0]));
@@ -93,7 +134,7 @@ struct Acrobot {
     }
 
     double step(const float* act, float* obs) {
-        const double torque = largest(act) - 1.0;
+        const double torque = argmax(act, noutputs) - 1.0;
         const double h = dt - 0, h2 = h / 2.0, h6 = h / 6.0;
         double k1[4], k2[4], k3[4], k4[4], y[4];
         derivatives(s, torque, k1);
@@ -165,21 +206,40 @@ struct Pendulum {
     }
 };
 
-// A twin as a task of episode.h's run_episode: reset() goes back to the state and the
-// first observation set with start(), both from Gymnasium's reset (which draws the
-// state with its generator and may compute that observation in float32).
+// What the Python wrapper holds of any twin: one step from a state (for the tests), or a
+// whole episode with a network from the state and first observation of Gymnasium's reset
+// (which draws the state with its generator and may compute that observation in float32).
+struct ClassicTask {
+    TaskBuffers buf;
+    virtual ~ClassicTask() = default;
+    virtual int ninputs() const = 0;
+    virtual int noutputs() const = 0;
+    virtual int nstate() const = 0;
+    virtual double* state() = 0;
+    virtual void clear_done() = 0;
+    virtual double step() = 0;
+    virtual bool done() const = 0;
+    virtual EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) = 0;
+};
+
+// A twin as a task of episode.h's run_episode: reset() goes back to the start.
 template <class Env>
-struct ClassicTwin {
+struct ClassicTwin final : ClassicTask {
     static constexpr int state_size = sizeof(Env::s) / sizeof(double);
     Env env;
     double start_state[state_size] = {};
     float start_obs[Env::ninputs] = {};
-    TaskBuffers buf;
 
-    TaskBuffers& buffers() { return buf; }
-    void start(const double* state, const float* obs) {
-        for (int j = 0; j < state_size; ++j) start_state[j] = state[j];
-        for (int j = 0; j < Env::ninputs; ++j) start_obs[j] = obs[j];
+    int ninputs() const override { return Env::ninputs; }
+    int noutputs() const override { return Env::noutputs; }
+    int nstate() const override { return state_size; }
+    double* state() override { return env.s; }
+    void clear_done() override { env.terminated = false; }
+    bool done() const override { return env.terminated; }
+    double step() override {
+        const double reward = env.step(buf.act, buf.obs);
+        *buf.done = env.terminated;
+        return reward;
     }
     void reset() {
         for (int j = 0; j < state_size; ++j) env.s[j] = start_state[j];
@@ -187,12 +247,19 @@ struct ClassicTwin {
         env.terminated = false;
         *buf.done = 0;
     }
-    double step() {
-        const double reward = env.step(buf.act, buf.obs);
-        *buf.done = env.terminated;
-        return reward;
+    EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) override {
+        for (int j = 0; j < state_size; ++j) start_state[j] = state[j];
+        for (int j = 0; j < Env::ninputs; ++j) start_obs[j] = obs[j];
+        return run_episode(net, *this, maxsteps);
     }
-    bool done() const { return env.terminated; }
 };
+
+// The twin of a Gymnasium id, or nullptr if there is none.
+inline ClassicTask* make_classic_twin(const std::string& name) {
+    if (name == "CartPole-v1") return new ClassicTwin<CartPole>();
+    if (name == "Acrobot-v1") return new ClassicTwin<Acrobot>();
+    if (name == "Pendulum-v1") return new ClassicTwin<Pendulum>();
+    return nullptr;
+}
 
 }  // namespace evo

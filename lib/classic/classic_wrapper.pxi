@@ -1,29 +1,22 @@
-# ClassicTwinTask, the compiled twins of Gymnasium's Acrobot-v1 and Pendulum-v1
-# (evocore.pyx includes this file; see classic_control.h). evorobotpy.classic_twins
-# decides when a Gymnasium environment may be run by its twin.
+# ClassicTwinTask, the compiled twins of Gymnasium's CartPole-v1, Acrobot-v1 and
+# Pendulum-v1 (evocore.pyx includes this file; see classic_control.h).
+# evorobotpy.classic_twins decides when a Gymnasium environment may be run by its twin.
+from libcpp.string cimport string
 
 cdef extern from "classic_control.h" namespace "evo":
-    cdef cppclass Acrobot:
-        double s[4]
-        cbool terminated
-    cdef cppclass Pendulum:
-        double s[2]
-        cbool terminated
-    cdef cppclass ClassicTwin[E]:
-        E env
-        TaskBuffers& buffers()
-        void start(const double* state, const float* obs)
-        void reset()
+    cdef cppclass ClassicTask:
+        TaskBuffers buf
+        int ninputs()
+        int noutputs()
+        int nstate()
+        double* state()
+        void clear_done()
         double step()
         cbool done()
+        EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) except + nogil
+    ClassicTask* make_classic_twin(const string& name)
 
-cdef extern from "classic_control.h":
-    int kAcrobotInputs "evo::Acrobot::ninputs"
-    int kAcrobotOutputs "evo::Acrobot::noutputs"
-    int kPendulumInputs "evo::Pendulum::ninputs"
-    int kPendulumOutputs "evo::Pendulum::noutputs"
-
-CLASSIC_TWINS = ("Acrobot-v1", "Pendulum-v1")
+CLASSIC_TWINS = ("CartPole-v1", "Acrobot-v1", "Pendulum-v1")
 
 
 cdef class ClassicTwinTask(_ErProblemBase):
@@ -32,60 +25,48 @@ cdef class ClassicTwinTask(_ErProblemBase):
     buffers and an int32 done flag with copyObs/copyAct/copyDone, then either step from
     a state (set_state, step, get_state: one Gymnasium step each, for the tests) or run a
     whole episode with run_episode from the state and observation Gymnasium's reset gave."""
-    cdef ClassicTwin[Acrobot]* acrobot
-    cdef ClassicTwin[Pendulum]* pendulum
-    cdef int _nstate
+    cdef ClassicTask* task
     cdef readonly str name
 
     def __cinit__(self, str name):
-        if name == "Acrobot-v1":
-            self.acrobot = new ClassicTwin[Acrobot]()
-            self._buf = &self.acrobot.buffers()
-            self._ninputs, self._noutputs, self._nstate = kAcrobotInputs, kAcrobotOutputs, 4
-        elif name == "Pendulum-v1":
-            self.pendulum = new ClassicTwin[Pendulum]()
-            self._buf = &self.pendulum.buffers()
-            self._ninputs, self._noutputs, self._nstate = kPendulumInputs, kPendulumOutputs, 2
-        else:
+        self.task = make_classic_twin(name.encode())
+        if self.task == NULL:
             raise ValueError(f"ClassicTwinTask: no compiled twin of {name!r} "
                              f"(there are: {', '.join(CLASSIC_TWINS)})")
         self.name = name
-        self._nrobots, self._records = 1, 0
+        self._buf = &self.task.buf
+        self._ninputs, self._noutputs, self._nrobots = self.task.ninputs(), self.task.noutputs(), 1
+        self._records = 0
 
     def __dealloc__(self):
-        del self.acrobot
-        del self.pendulum
-
-    cdef double* _state(self):
-        return &self.acrobot.env.s[0] if self.acrobot != NULL else &self.pendulum.env.s[0]
+        del self.task
 
     cdef int _done_flag(self):
-        return self.acrobot.done() if self.acrobot != NULL else self.pendulum.done()
+        return self.task.done()
 
     @property
     def nstate(self):
         """Length of the state (Gymnasium's env.unwrapped.state)."""
-        return self._nstate
+        return self.task.nstate()
 
     def get_state(self):
         """The state as a float64 array (a copy)."""
-        cdef double* s = self._state()
-        return np.array([s[j] for j in range(self._nstate)], dtype=np.float64)
+        cdef double* s = self.task.state()
+        return np.array([s[j] for j in range(self.task.nstate())], dtype=np.float64)
 
     def set_state(self, state):
         """Sets the state (Gymnasium's order) and clears done; the observation is untouched."""
         cdef double[::1] v = self._checked_state(state, "set_state")
-        cdef double* s = self._state()
-        for j in range(self._nstate):
+        cdef double* s = self.task.state()
+        for j in range(self.task.nstate()):
             s[j] = v[j]
-        if self.acrobot != NULL:
-            self.acrobot.env.terminated = False
+        self.task.clear_done()
 
     def step(self):
         """One step with the registered action; writes the observation and done; returns
         the reward."""
         self._require_buffers()
-        return self.acrobot.step() if self.acrobot != NULL else self.pendulum.step()
+        return self.task.step()
 
     def run_episode(self, netobj, state, first_obs, int maxsteps):
         """A whole episode in C++ without the GIL, from `state` and `first_obs` (what
@@ -100,20 +81,14 @@ cdef class ClassicTwinTask(_ErProblemBase):
                              f"got {o.shape[0]}")
         keep_alive = self._kept_alive(pn)
         cdef EpisodeResult r
-        if self.acrobot != NULL:
-            self.acrobot.start(&v[0], &o[0])
-            with nogil:
-                r = run_episode[ClassicTwin[Acrobot]](pn.cnet[0], self.acrobot[0], maxsteps)
-        else:
-            self.pendulum.start(&v[0], &o[0])
-            with nogil:
-                r = run_episode[ClassicTwin[Pendulum]](pn.cnet[0], self.pendulum[0], maxsteps)
+        with nogil:
+            r = self.task.run(pn.cnet[0], &v[0], &o[0], maxsteps)
         del keep_alive
         return r.total_reward, r.steps, self.get_state()
 
     cdef double[::1] _checked_state(self, state, str what):
         cdef double[::1] v = np.ascontiguousarray(state, dtype=np.float64).reshape(-1)
-        if v.shape[0] != self._nstate:
-            raise ValueError(f"{what}: {self.name} has a state of {self._nstate} values, "
+        if v.shape[0] != self.task.nstate():
+            raise ValueError(f"{what}: {self.name} has a state of {self.task.nstate()} values, "
                              f"got {v.shape[0]}")
         return v

@@ -1,16 +1,23 @@
 """When a Gymnasium environment may run its episodes in compiled code.
 
-Gymnasium's Acrobot-v1 and Pendulum-v1 spend most of an es.py run in NumPy calls on
-four or two numbers. evocore's ClassicTwinTask computes the same steps in C++, with the
+Gymnasium's CartPole-v1, Acrobot-v1 and Pendulum-v1 spend most of an es.py run in
+NumPy calls on four or two numbers. evocore's ClassicTwinTask computes the same steps in C++, with the
 same operations in the same order, so a whole episode (network and physics) is one call
 and gives Gymnasium's numbers to the last bit (tests/test_classic_twins.py). A twin is
 used only for an environment exactly as gym.make builds it by default: the same class,
 its default constants, no rendering, and no wrapper but those that never change a
 number (the time limit is read from its wrapper). Anything else runs in Gymnasium.
 """
+import math
+
 import numpy as np
 
 DEFAULTS = {   # the environment class's name: the constants the twin has compiled in
+    "CartPoleEnv": {"gravity": 9.8, "masscart": 1.0, "masspole": 0.1, "total_mass": 0.1 + 1.0,
+                    "length": 0.5, "polemass_length": 0.1 * 0.5, "force_mag": 10.0, "tau": 0.02,
+                    "kinematics_integrator": "euler", "x_threshold": 2.4,
+                    "theta_threshold_radians": 12 * 2 * math.pi / 360,
+                    "_sutton_barto_reward": False},
     "AcrobotEnv": {"dt": 0.2, "LINK_LENGTH_1": 1.0, "LINK_LENGTH_2": 1.0, "LINK_MASS_1": 1.0,
                    "LINK_MASS_2": 1.0, "LINK_COM_POS_1": 0.5, "LINK_COM_POS_2": 0.5,
                    "LINK_MOI": 1.0, "MAX_VEL_1": 4 * np.pi, "MAX_VEL_2": 9 * np.pi,
@@ -19,7 +26,7 @@ DEFAULTS = {   # the environment class's name: the constants the twin has compil
     "PendulumEnv": {"dt": 0.05, "g": 10.0, "m": 1.0, "l": 1.0, "max_speed": 8,
                     "max_torque": 2.0},
 }
-TWIN_NAMES = {"AcrobotEnv": "Acrobot-v1", "PendulumEnv": "Pendulum-v1"}
+TWIN_NAMES = {"CartPoleEnv": "CartPole-v1", "AcrobotEnv": "Acrobot-v1", "PendulumEnv": "Pendulum-v1"}
 NEUTRAL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
 
 

@@ -170,7 +170,7 @@ class Policy:
 class GymPolicy(Policy):
     """Gymnasium environments with continuous (Box) actions; actions are passed unclipped.
     Episodes that nothing watches run in the environment's compiled twin when it has one
-    (classic_twins: Acrobot-v1, Pendulum-v1), with the same numbers."""
+    (classic_twins: CartPole-v1, Acrobot-v1, Pendulum-v1), with the same numbers."""
 
     def __init__(self, config, env, **kwargs):
         self.env = env

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""Steps per second of es.py's Acrobot-v1 and Pendulum-v1 episodes, in the compiled twin
-and in Gymnasium's own steps, side by side in one run (the same numbers either way).
+"""Steps per second of es.py's CartPole-v1, Acrobot-v1 and Pendulum-v1 episodes, in the
+compiled twin and in Gymnasium's own steps, side by side in one run (the same numbers
+either way).
 
-The shipped robots of xacrobot and xpendulum, 20 episodes of es.py's rollout (action
-noise and normalisation as in the folder's .ini), three rounds interleaved.
+The shipped seed-1 robots of xcartpole, xacrobot and xpendulum, 20 episodes of es.py's
+rollout (action noise and normalisation as in the folder's .ini), three rounds
+interleaved.
 
     python3 tests/bench/bench_classic_twins.py
 
@@ -18,7 +20,7 @@ import numpy as np  # noqa: E402
 from evorobotpy import config, problems  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-EXPERIMENTS = [("xacrobot", "acrobot.ini"), ("xpendulum", "pendulum.ini")]
+EXPERIMENTS = [("xcartpole", "cartpole.ini"), ("xacrobot", "acrobot.ini"), ("xpendulum", "pendulum.ini")]
 
 
 def steps_per_second(policy, rounds_of=20):
