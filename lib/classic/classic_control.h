@@ -1,6 +1,6 @@
 // Compiled twins of three Gymnasium classic-control environments, CartPole-v1,
-// Acrobot-v1 and Pendulum-v1, for es.py's episodes that nothing watches: the network and the physics
-// advance in one C++ loop instead of a Python call per step.
+// Acrobot-v1 and Pendulum-v1, for es.py's episodes that nothing watches: the network and
+// the physics advance in one C++ loop instead of a Python call per step.
 //
 // A twin must give Gymnasium's numbers to the last bit, so each expression below is
 // evaluated in the order and precision that Gymnasium's NumPy code uses:
@@ -8,7 +8,7 @@
 //   action buffer's type) wherever it meets a Python constant;
 // - x**2 on a NumPy scalar calls the C library's pow (powf in float32), which does not
 //   always round like x*x; the compiler would turn pow(x, 2) into x*x, so the calls go
-//   through pointers it cannot see through;
+//   through pointers it cannot see through (numpy.square, in CartPole, is x*x);
 // - the constants are Gymnasium's defaults (the Python side uses a twin only when the
 //   environment has them) and their products are folded as Python folds them.
 // The episode's start comes from Gymnasium's own reset (its generator), handed in.
