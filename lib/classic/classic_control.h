@@ -135,7 +135,7 @@ struct Acrobot {
 
     double step(const float* act, float* obs) {
         const double torque = argmax(act, noutputs) - 1.0;
-        const double h = dt - 0, h2 = h / 2.0, h6 = h / 6.0;
+        const double h = dt, h2 = h / 2.0, h6 = h / 6.0;   // one RK4 step over [0, dt]
         double k1[4], k2[4], k3[4], k4[4], y[4];
         derivatives(s, torque, k1);
         for (int j = 0; j < 4; ++j) y[j] = s[j] + h2 * k1[j];
