@@ -340,3 +340,36 @@ def test_es_episodes_of_a_stock_locomotor_start_without_old_contacts(tmp_path):
     policy = problems.make_policy(configuration.load(str(ini)))
     policy.seed_episodes(3)
     assert stale_contacts_after_a_fall(policy.env, policy.start_episode) == ()
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_batched_queries_give_the_stock_observations_and_rewards_to_the_bit(robot):
+    """evobullet.batched reads every joint and part and sets every torque in one call
+    each: 400 steps of random actions, beyond [-1, 1] too, with the resets after falls,
+    give the same bytes as the stock robot's per-joint calls."""
+    runs = []
+    for stock in (False, True):
+        env = make(robot).unwrapped
+        env.reset(seed=5)
+        assert type(env.queries).__name__ == "RobotQueries"
+        if stock:
+            env.queries = env.robot   # the robot's own calc_state and apply_action
+        actions = np.random.default_rng(3).uniform(-1.2, 1.2, (400, env.action_space.shape[0]))
+        record = []
+        for action in actions:
+            obs, reward, terminated, _, _ = env.step(action)
+            record.append((obs.tobytes(), np.float64(reward).tobytes(), terminated,
+                           np.asarray(env.robot.body_xyz).tobytes(), int(env.robot.joints_at_limit)))
+            if terminated:
+                record.append(env.reset()[0].tobytes())
+        runs.append(record)
+        env.close()
+    assert runs[0] == runs[1]
+    assert robot == "Ant" or any(len(r) != 5 for r in runs[0])   # falls and resets compared too
+
+
+def test_robots_with_their_own_state_keep_the_stock_queries():
+    from pybullet_envs_gymnasium.robot_locomotors import HumanoidFlagrun
+
+    from evobullet.batched import RobotQueries
+    assert RobotQueries.for_robot(HumanoidFlagrun()) is None

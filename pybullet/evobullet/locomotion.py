@@ -45,6 +45,8 @@ from pybullet_envs_gymnasium.gym_locomotion_envs import (
 )
 from pybullet_envs_gymnasium.robot_locomotors import Humanoid
 
+from evobullet.batched import RobotQueries
+
 JOINT_LIMIT_COST = 0.1
 
 
@@ -84,14 +86,17 @@ class EvolutionStepMixin:
     # Whether has_fallen() sees the feet contacts of the step before (the reference's
     # half-cheetah) or of this step.
     falls_on_previous_contacts = False
+    queries = None   # the robot's batched queries (evobullet.batched), once it is loaded
 
     def reset(self, seed=None, options=None):
         _, info = super().reset(seed=seed, options=options)
         forget_contacts(self)
+        if self.queries is None:
+            self.queries = RobotQueries.for_robot(self.robot) or self.robot
         # The stock reset reads the part positions before PyBullet has refreshed them
         # after the joints were re-drawn, so its start potential is off and the first
         # step's progress with it. Read the state again now that it is current.
-        state = self.robot.calc_state()
+        state = self.queries.calc_state()
         self.potential = self.robot.calc_potential()
         self.episode_steps = 0
         self.angle_to_target = self._current_angle_to_target()
@@ -99,9 +104,9 @@ class EvolutionStepMixin:
 
     def step(self, action):
         action = np.asarray(action, dtype=np.float64)
-        self.robot.apply_action(action)
+        self.queries.apply_action(action)
         self.scene.global_step()
-        state = self.robot.calc_state()  # also updates body_xyz and joints_at_limit
+        state = self.queries.calc_state()  # also updates body_xyz and joints_at_limit
         if self.falls_on_previous_contacts:
             fallen = bool(self.has_fallen())
             self._update_feet_contact()
