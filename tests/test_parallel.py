@@ -87,9 +87,9 @@ def children(pid):
 
 
 def start_with_two_workers(tmp_path, **pipes):
-    """es.py on a long CartPole run with 2 workers, once its first checkpoint is written:
-    (the process, its workers' process ids)."""
-    write_ini(str(tmp_path), CARTPOLE.format(budget=5))
+    """es.py on a long CartPole run with 2 workers (minutes even in the compiled twin),
+    once its first checkpoint is written: (the process, its workers' process ids)."""
+    write_ini(str(tmp_path), CARTPOLE.format(budget=200))
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1",
                                 "-w", "2"], cwd=tmp_path, text=True, **pipes)
     deadline = time.time() + 120
@@ -196,3 +196,19 @@ def test_workers_end_when_the_master_is_killed(tmp_path):
     left = [p for p in workers if os.path.exists(f"/proc/{p}")
             and open(f"/proc/{p}/stat").read().split()[2] != "Z"]
     assert left == [], "orphaned workers"
+
+
+def test_workers_leave_sigterm_to_the_master(tmp_path):
+    """A SIGTERM sent to the whole process group (kill -- -pgid, a job manager) reaches
+    the workers too: they go on, and the master stops the run at the end of the
+    generation, with its files written."""
+    process, workers = start_with_two_workers(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    for worker in workers:
+        os.kill(worker, signal.SIGTERM)
+    time.sleep(1.0)
+    assert process.poll() is None, process.communicate()[1]
+    assert all(open(f"/proc/{p}/stat").read().split()[2] != "Z" for p in workers)
+    process.send_signal(signal.SIGTERM)
+    err = process.communicate(timeout=60)[1]
+    assert process.returncode == 143, err
+    assert "stopped on SIGTERM" in err and "files and checkpoint written" in err

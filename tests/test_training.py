@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from conftest import BIN, fit_value, run_es, write_ini
 
@@ -96,12 +97,16 @@ def wait_for_generation(checkpoint, generation, deadline=120):
         time.sleep(0.02)
 
 
+# Long enough to be stopped mid-run even in the compiled CartPole twin (about 3 s here)
+INTERRUPTED_MSTEPS = 5.0
+
+
 def straight_and_interrupted(tmp_path, name):
-    """Two folders with the same 0.12 M-step CartPole run: the first run through, seed 3."""
+    """Two folders with the same CartPole run of INTERRUPTED_MSTEPS: the first run through, seed 3."""
     straight, interrupted = tmp_path / "straight", tmp_path / name
     for folder in (straight, interrupted):
         folder.mkdir()
-        write_ini(str(folder), CARTPOLE.format(budget=0.12))
+        write_ini(str(folder), CARTPOLE.format(budget=INTERRUPTED_MSTEPS))
     assert run_es(["-f", "test.ini", "-s", "3"], str(straight)).returncode == 0
     return straight, interrupted
 
@@ -120,7 +125,7 @@ def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     wait_for_generation(checkpoint, 3)
     process.send_signal(signal.SIGKILL)
     process.wait()
-    assert int(np.load(checkpoint)["steps"]) < 120000, "the run ended before it could be killed"
+    assert int(np.load(checkpoint)["steps"]) < INTERRUPTED_MSTEPS * 1e6, "the run ended before it could be killed"
 
     resumed = run_es(["-f", "test.ini", "-s", "3"], str(killed))
     assert resumed.returncode == 0, resumed.stderr
@@ -128,22 +133,26 @@ def test_killed_run_resumes_to_the_same_statistics(tmp_path):
     assert_same_files(killed, straight)
 
 
-def test_ctrl_c_stops_after_the_generation_with_files_written_and_resumes_exactly(tmp_path):
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_to_the_group_stops_after_the_generation_with_files_written_and_resumes_exactly(
+        tmp_path, signum, status):
+    """Ctrl-C in a terminal, or SIGTERM to the whole process group (kill -- -pgid, a job
+    manager), reaches the workers too: they leave the stop to the master."""
     straight, stopped = straight_and_interrupted(tmp_path, "stopped")
 
-    # its own process group, as a terminal's: Ctrl-C reaches the workers too
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3",
                                 "-w", "2"], cwd=stopped, stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     checkpoint = stopped / "checkpointS3.npz"
     wait_for_generation(checkpoint, 3)
-    os.killpg(process.pid, signal.SIGINT)
+    os.killpg(process.pid, signum)
     stderr = process.communicate(timeout=60)[1]
-    assert process.returncode == 130, stderr
-    assert re.search(r"stopped on SIGINT after generation \d+, files and checkpoint written", stderr)
+    assert process.returncode == status, stderr
+    name = signal.Signals(signum).name
+    assert re.search(rf"stopped on {name} after generation \d+, files and checkpoint written", stderr)
     assert "Traceback" not in stderr
     ckpt = np.load(checkpoint)
-    assert int(ckpt["steps"]) < 120000, "the run ended before it could be stopped"
+    assert int(ckpt["steps"]) < INTERRUPTED_MSTEPS * 1e6, "the run ended before it could be stopped"
     # the files are those of the checkpoint's generation, not of an earlier save
     rows = np.load(stopped / "statS3.npy").reshape(-1, 6)
     assert len(rows) == int(ckpt["reported"]) and rows[-1, 0] == ckpt["stats"][-1, 0]
@@ -155,7 +164,7 @@ def test_ctrl_c_stops_after_the_generation_with_files_written_and_resumes_exactl
 
 def test_sigterm_stops_a_run_whose_ctrl_c_is_ignored(tmp_path):
     """A run started in the background keeps SIGINT ignored; SIGTERM still stops it cleanly."""
-    write_ini(str(tmp_path), CARTPOLE.format(budget=0.12))
+    write_ini(str(tmp_path), CARTPOLE.format(budget=INTERRUPTED_MSTEPS))
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3"],
                                cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))

@@ -220,8 +220,10 @@ def next_message(connection, master: int) -> tuple:
 def _worker_main(connection, config, core, next_batch, master):
     """A worker's life: `core` to pin it to (or None), `next_batch` the shared counter of
     batches taken, `master` the master's process id."""
-    # Ctrl-C reaches the whole process group: the master decides when its workers stop
+    # Ctrl-C, and a SIGTERM sent to the process group (kill -- -pgid, a job manager),
+    # reach every worker: the master decides when its workers stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     noise_view, results_view = SharedArrayView(), SharedArrayView()
     if core is not None:
         os.sched_setaffinity(0, {core})
