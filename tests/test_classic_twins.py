@@ -140,6 +140,17 @@ def test_no_twin_where_gymnasium_would_compute_other_numbers(make):
     assert classic_twins.twin_for(make()) is None
 
 
+def test_a_constant_changed_after_the_policy_was_made_runs_in_gymnasium(tmp_path):
+    changed = policy_for("xacrobot", "acrobot.ini", tmp_path)
+    slow = policy_for("xacrobot", "acrobot.ini", tmp_path)
+    slow.twin = None
+    for p in (changed, slow):
+        p.env.unwrapped.dt = 0.1   # as a script exploring the task might
+        p.reset(2)
+    assert not changed.twin.applies()
+    assert changed.rollout(3, 4, collect=False) == slow.rollout(3, 4, collect=False)
+
+
 def test_a_changed_constant_disables_the_twin():
     env = gym.make("Acrobot-v1")
     env.unwrapped.book_or_nips = "nips"

@@ -1,12 +1,14 @@
 """When a Gymnasium environment may run its episodes in compiled code.
 
 Gymnasium's CartPole-v1, Acrobot-v1 and Pendulum-v1 spend most of an es.py run in
-NumPy calls on four or two numbers. evocore's ClassicTwinTask computes the same steps in C++, with the
-same operations in the same order, so a whole episode (network and physics) is one call
-and gives Gymnasium's numbers to the last bit (tests/test_classic_twins.py). A twin is
-used only for an environment exactly as gym.make builds it by default: the same class,
-its default constants, no rendering, and no wrapper but those that never change a
-number (the time limit is read from its wrapper). Anything else runs in Gymnasium.
+NumPy calls on four or two numbers. evocore's ClassicTwinTask computes the same steps
+in C++, with the same operations in the same order, so a whole episode (network and
+physics) is one call and gives Gymnasium's numbers to the last bit
+(tests/test_classic_twins.py). A twin is used only for an environment exactly as
+gym.make builds it by default: the same class, its default constants (checked again
+before every episode, in case a script changed one), no rendering, and no wrapper but
+those that never change a number (the time limit is read from its wrapper). Anything
+else runs in Gymnasium.
 """
 import math
 
@@ -33,8 +35,12 @@ NEUTRAL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
 class ClassicTwin:
     """Runs a policy's episodes of one environment in its compiled twin."""
 
-    def __init__(self, env, task, time_limit):
-        self.env, self.task, self.time_limit = env, task, time_limit
+    def __init__(self, env, task, time_limit, defaults):
+        self.env, self.task, self.time_limit, self.defaults = env, task, time_limit, defaults
+
+    def applies(self) -> bool:
+        """Whether the environment still has the constants compiled into the twin."""
+        return has_defaults(self.env.unwrapped, self.defaults)
 
     def attach(self, net, ob: np.ndarray, ac: np.ndarray) -> None:
         """The network's input and output buffers become the twin's observation and action."""
@@ -60,7 +66,7 @@ def twin_for(env):   # -> ClassicTwin or None
     defaults = DEFAULTS.get(cls.__name__)
     if defaults is None or not cls.__module__.startswith("gymnasium.envs.classic_control."):
         return None
-    if core.render_mode is not None or any(getattr(core, k, None) != v for k, v in defaults.items()):
+    if core.render_mode is not None or not has_defaults(core, defaults):
         return None
     time_limit = None
     layer = env
@@ -73,4 +79,8 @@ def twin_for(env):   # -> ClassicTwin or None
             time_limit = limit if time_limit is None else min(time_limit, limit)
         layer = layer.env
     from evocore import ClassicTwinTask
-    return ClassicTwin(env, ClassicTwinTask(TWIN_NAMES[cls.__name__]), time_limit)
+    return ClassicTwin(env, ClassicTwinTask(TWIN_NAMES[cls.__name__]), time_limit, defaults)
+
+
+def has_defaults(core, defaults: dict) -> bool:
+    return all(getattr(core, name, None) == value for name, value in defaults.items())

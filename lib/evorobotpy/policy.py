@@ -201,7 +201,7 @@ class GymPolicy(Policy):
 
     def episode(self, trial: int, watcher) -> tuple:
         obs = self.start_episode()
-        if self.twin is not None and watcher is None:
+        if self.twin is not None and watcher is None and self.twin.applies():
             return self.twin.episode(obs, self.maxsteps)
         self.net.resetNet()
         total, steps = 0.0, 0
