@@ -97,8 +97,9 @@ def wait_for_generation(checkpoint, generation, deadline=120):
         time.sleep(0.02)
 
 
-# Long enough to be stopped mid-run even in the compiled CartPole twin (about 3 s here)
-INTERRUPTED_MSTEPS = 5.0
+# Long enough to be stopped well before its end even in the compiled CartPole twin
+# (about 4 s here, as the 0.12 M steps in Gymnasium's steps took before)
+INTERRUPTED_MSTEPS = 12.0
 
 
 def straight_and_interrupted(tmp_path, name):
