@@ -141,9 +141,12 @@ def test_a_signal_to_the_group_stops_after_the_generation_with_files_written_and
     manager), reaches the workers too: they leave the stop to the master."""
     straight, stopped = straight_and_interrupted(tmp_path, "stopped")
 
+    # as in a terminal's foreground job: Ctrl-C acts even when the tests run in the background
+    # (where a shell starts every command with SIGINT ignored, and es.py keeps it so)
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "3",
                                 "-w", "2"], cwd=stopped, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     checkpoint = stopped / "checkpointS3.npz"
     wait_for_generation(checkpoint, 3)
     os.killpg(process.pid, signum)
