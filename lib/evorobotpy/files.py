@@ -13,10 +13,19 @@ import numpy as np
 from evorobotpy.errors import UsageError
 
 
+def _new_file_mode():
+    """The permissions open() gives a new file: mkstemp's are private (0600), which would
+    hide a run's results from the other users of a shared folder."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def _atomic_write_bytes(path, data):
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.basename(path))
     try:
+        os.fchmod(fd, _new_file_mode())
         with os.fdopen(fd, "wb") as f:
             f.write(data)
         os.replace(tmp, path)
