@@ -27,8 +27,9 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xhopper", "hopper.ini", 1, None),
     ("xhalfcheetah", "halfcheetah.ini", 1, None),
     ("xant", "ant.ini", 2, None),
+    ("xant", "ant.ini", 1, None),
     ("xwalker", "walker.ini", 2, None),
-    ("xhumanoid", "humanoid.ini", 1, 47.93),
+    ("xhumanoid", "humanoid.ini", 1, None),
 ]
 
 
