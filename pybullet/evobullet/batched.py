@@ -10,6 +10,10 @@ observation with the stock formulas, operation for operation, so the numbers are
 stock ones to the bit (tests/test_bullet_locomotion.py compares whole episodes).
 Robots whose stock calc_state or apply_action is not the one written for here keep
 their own (`for_robot` returns None).
+
+The small-array numpy calls are written out as the ufuncs they reduce to
+(`np.clip(x, lo, hi)` is `minimum(maximum(x, lo), hi)`, `x.mean()` is `add.reduce(x) / n`),
+which gives the same bits without the dispatch that costs more than the arithmetic here.
 """
 import numpy as np
 import pybullet
@@ -39,6 +43,8 @@ class RobotQueries:
                 rows.append(row)
                 links.append(part.bodyPartIndex)
         self.nparts = len(robot.parts)
+        body = robot.robot_body
+        self.torso = body.bodies[body.bodyIndex], body.bodyPartIndex
         if isinstance(robot, Humanoid):   # its motors, in its action order and gains
             motors, gains = robot.motors, [1 * power * robot.power for power in robot.motor_power]
         else:
@@ -70,7 +76,7 @@ class RobotQueries:
     def apply_action(self, action: np.ndarray) -> None:
         """The stock torques, gain times the action clipped to [-1, 1], set in one call."""
         assert np.isfinite(action).all()
-        torques = self.gains() * np.clip(action[:len(self.motor_ids)], -1, +1)
+        torques = self.gains() * clip(action[:len(self.motor_ids)], 1.0)
         pybullet.setJointMotorControlArray(self.motor_body, self.motor_ids, pybullet.TORQUE_CONTROL,
                                            forces=torques.tolist(), physicsClientId=self.client)
 
@@ -83,6 +89,18 @@ class RobotQueries:
             states = pybullet.getLinkStates(body, links, physicsClientId=self.client)
             xyz[rows] = [state[0] for state in states]
         return xyz.flatten()
+
+    def torso_pose_and_speed(self) -> tuple:
+        """The torso's (x, y, z, quaternion) and linear velocity, as the stock
+        get_pose() and speed() give them."""
+        body, link = self.torso
+        if link == -1:
+            xyz, quaternion = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            velocity = pybullet.getBaseVelocity(body, physicsClientId=self.client)[0]
+        else:
+            state = pybullet.getLinkState(body, link, computeLinkVelocity=1, physicsClientId=self.client)
+            xyz, quaternion, velocity = state[0], state[1], state[6]
+        return np.array([*xyz, *quaternion]), np.array(velocity)
 
     def calc_state(self) -> np.ndarray:
         """The stock observation, with the attributes that the rewards read set as the
@@ -98,10 +116,9 @@ class RobotQueries:
         robot.joints_at_limit = np.count_nonzero(np.abs(joints[0::2]) > 0.99)
 
         parts = self.part_positions()
-        body = robot.robot_body
-        pose = body.get_pose()
+        pose, speed = self.torso_pose_and_speed()
         robot.body_real_xyz = pose[:3]
-        robot.body_xyz = (parts[0::3].mean(), parts[1::3].mean(), pose[2])   # the torso's own z
+        robot.body_xyz = (mean(parts[0::3]), mean(parts[1::3]), pose[2])   # the torso's own z
         robot.body_rpy = pybullet.getEulerFromQuaternion(pose[3:])
         z = robot.body_xyz[2]
         if robot.initial_z is None:
@@ -114,7 +131,17 @@ class RobotQueries:
         heading = robot.walk_target_theta - yaw
         # the body's velocity turned into the torso's heading
         turn = np.array([[np.cos(-yaw), -np.sin(-yaw), 0], [np.sin(-yaw), np.cos(-yaw), 0], [0, 0, 1]])
-        vx, vy, vz = np.dot(turn, body.speed())
+        vx, vy, vz = np.dot(turn, speed)
         more = np.array([z - robot.initial_z, np.sin(heading), np.cos(heading),
                          0.3 * vx, 0.3 * vy, 0.3 * vz, roll, pitch], dtype=np.float32)
-        return np.clip(np.concatenate([more, joints, robot.feet_contact]), -5, +5)
+        return clip(np.concatenate([more, joints, robot.feet_contact]), 5.0)
+
+
+def clip(x: np.ndarray, bound: float) -> np.ndarray:
+    """np.clip(x, -bound, bound), bit for bit (NaN stays NaN)."""
+    return np.minimum(np.maximum(x, -bound), bound)
+
+
+def mean(x: np.ndarray) -> np.float64:
+    """x.mean() of a 1-d float64 array, bit for bit."""
+    return np.add.reduce(x) / len(x)

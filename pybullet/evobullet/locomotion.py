@@ -36,6 +36,7 @@ Every episode also terminates if the observation stops being finite (the referen
 skips that check for the half-cheetah; it only matters once the simulation has blown up).
 """
 import numpy as np
+import pybullet
 from pybullet_envs_gymnasium.gym_locomotion_envs import (
     AntBulletEnv,
     HalfCheetahBulletEnv,
@@ -87,6 +88,7 @@ class EvolutionStepMixin:
     # half-cheetah) or of this step.
     falls_on_previous_contacts = False
     queries = None   # the robot's batched queries (evobullet.batched), once it is loaded
+    feet_links = None
 
     def reset(self, seed=None, options=None):
         _, info = super().reset(seed=seed, options=options)
@@ -144,8 +146,13 @@ class EvolutionStepMixin:
         return [name for name, contact in zip(self.robot.foot_list, self.robot.feet_contact) if contact]
 
     def _update_feet_contact(self):
-        for i, foot in enumerate(self.robot.feet):
-            touched = {(c[2], c[4]) for c in foot.contact_list()}  # (other body, other link)
+        client = self._p._client
+        if self.feet_links is None:   # (body, link) of each foot, read once the robot is loaded
+            self.feet_links = [(foot.bodies[foot.bodyIndex], foot.bodyPartIndex) for foot in self.robot.feet]
+        for i, (body, link) in enumerate(self.feet_links):
+            # the stock foot.contact_list(), without its client wrapper
+            points = pybullet.getContactPoints(body, -1, link, -1, physicsClientId=client)
+            touched = {(c[2], c[4]) for c in points}  # (other body, other link)
             self.robot.feet_contact[i] = 1.0 if touched & self.ground_ids else 0.0
 
     def _current_angle_to_target(self):
