@@ -6,10 +6,18 @@ per-joint calls, side by side in one run (the same fitness either way).
 Two rounds interleaved of 2 episodes of es.py's rollout on each folder's robot.
 
     python3 tests/bench/bench_bullet_queries.py
+    python3 tests/bench/bench_bullet_queries.py --against DIR
+
+With --against, DIR holds another version of the evobullet package (for example
+`git show <commit>:pybullet/evobullet/<file>` into DIR/evobullet): this tree's batched
+step and DIR's are timed side by side instead, in child processes taking turns.
 
 CPU time of this process (time.process_time); ratios are what to compare.
 """
+import json
 import os
+import subprocess
+import sys
 import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -31,7 +39,44 @@ def policy(folder, ini, seed, stock):
     return p
 
 
+def time_per_step(folder, ini, seed):
+    """CPU microseconds per step of es.py's rollout on a folder's robot, and the fitness."""
+    p = policy(folder, ini, seed, False)
+    times = []
+    for _ in range(2):
+        t0 = time.process_time()
+        fitness, steps = p.rollout(2, 100001, collect=False)
+        times.append((time.process_time() - t0) / steps * 1e6)
+    return min(times), fitness
+
+
+def child(path):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [path, os.environ.get("PYTHONPATH")])))
+    out = subprocess.run([sys.executable, __file__, "--child"], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def against(other):
+    print(f"{'robot':<14} {'this us/step':>13} {'other us/step':>14} {'ratio':>6}  same fitness")
+    rounds = {"this": [], "other": []}
+    for _ in range(2):   # take turns, so that drift in the machine's speed hits both
+        rounds["this"].append(child(None))
+        rounds["other"].append(child(other))
+    for i, (folder, _, _) in enumerate(ROBOTS):
+        this = min(r[i][0] for r in rounds["this"])
+        that = min(r[i][0] for r in rounds["other"])
+        same = rounds["this"][0][i][1] == rounds["other"][0][i][1]
+        print(f"{folder:<14} {this:>13.0f} {that:>14.0f} {that / this:>5.2f}x  {same}")
+
+
 def main():
+    if sys.argv[1:2] == ["--child"]:
+        print(json.dumps([time_per_step(*robot) for robot in ROBOTS]))
+        return
+    if sys.argv[1:2] == ["--against"]:
+        against(sys.argv[2])
+        return
     print(f"{'robot':<14} {'batched us/step':>16} {'stock us/step':>14} {'ratio':>6}  same fitness")
     for folder, ini, seed in ROBOTS:
         policies = {"batched": policy(folder, ini, seed, False), "stock": policy(folder, ini, seed, True)}
