@@ -6,11 +6,12 @@ per-joint calls, side by side in one run (the same fitness either way).
 Two rounds interleaved of 2 episodes of es.py's rollout on each folder's robot.
 
     python3 tests/bench/bench_bullet_queries.py
-    python3 tests/bench/bench_bullet_queries.py --against DIR
+    python3 tests/bench/bench_bullet_queries.py --against PYTHON
 
-With --against, DIR holds another version of the evobullet package (for example
-`git show <commit>:pybullet/evobullet/<file>` into DIR/evobullet): this tree's batched
-step and DIR's are timed side by side instead, in child processes taking turns.
+With --against, PYTHON is the interpreter of another checkout's venv, for example
+`git worktree add /tmp/old HEAD~1 && make -C /tmp/old install` and then
+/tmp/old/venv/bin/python: this tree's batched step and that checkout's are timed side
+by side instead, in child processes taking turns, on this tree's robots.
 
 CPU time of this process (time.process_time); ratios are what to compare.
 """
@@ -50,9 +51,9 @@ def time_per_step(folder, ini, seed):
     return min(times), fitness
 
 
-def child(path):
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [path, os.environ.get("PYTHONPATH")])))
-    out = subprocess.run([sys.executable, __file__, "--child"], env=env, check=True,
+def child(python):
+    """The times and fitnesses of ROBOTS under `python`, whose venv has its own evorobotpy."""
+    out = subprocess.run([python, os.path.abspath(__file__), "--child"], check=True,
                          capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -61,7 +62,7 @@ def against(other):
     print(f"{'robot':<14} {'this us/step':>13} {'other us/step':>14} {'ratio':>6}  same fitness")
     rounds = {"this": [], "other": []}
     for _ in range(2):   # take turns, so that drift in the machine's speed hits both
-        rounds["this"].append(child(None))
+        rounds["this"].append(child(sys.executable))
         rounds["other"].append(child(other))
     for i, (folder, _, _) in enumerate(ROBOTS):
         this = min(r[i][0] for r in rounds["this"])
@@ -75,6 +76,8 @@ def main():
         print(json.dumps([time_per_step(*robot) for robot in ROBOTS]))
         return
     if sys.argv[1:2] == ["--against"]:
+        if len(sys.argv) != 3 or not os.access(sys.argv[2], os.X_OK):
+            sys.exit("usage: bench_bullet_queries.py --against PYTHON (another checkout's venv/bin/python)")
         against(sys.argv[2])
         return
     print(f"{'robot':<14} {'batched us/step':>16} {'stock us/step':>14} {'ratio':>6}  same fitness")
