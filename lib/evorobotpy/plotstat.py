@@ -3,11 +3,15 @@
 
     python3 ../bin/plotstat.py                 every statS file here: post-evaluated fitness
     python3 ../bin/plotstat.py statS11.npy     one run: best fitness and post-evaluated fitness
+    python3 ../bin/plotstat.py --passed 500,1000 [statS11.npy ...]
+                                               no plot: the steps at which each run's
+                                               post-evaluated fitness first reached each level
 
 The x axis is the number of environment steps. Without a display the plot is saved as
 a PNG next to the data.
 """
 import glob
+import re
 import sys
 
 import numpy as np
@@ -25,12 +29,61 @@ def load_stats(path):
     return stats.reshape(-1, COLUMNS)
 
 
+def seed_order(path):
+    """statS2 before statS10."""
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path)]
+
+
+def stat_files(argv):
+    """The files named, or else every statS file in the folder (None if there is none)."""
+    paths = argv or sorted(glob.glob("*statS*.npy"), key=seed_order)
+    if not paths:
+        print("plotstat.py: no statS*.npy file in this folder", file=sys.stderr)
+        return None
+    return paths
+
+
+def parse_levels(text):
+    try:
+        return [float(level) for level in text.split(",")]
+    except ValueError:
+        raise ValueError(f"--passed wants fitness levels separated by commas, like 500,1000, not {text!r}")
+
+
+def first_passed(stats, levels):
+    """For each level, the steps at which bestgfit first reached it (None if it never did):
+    how the curves of different runs and toolkits are set side by side."""
+    steps = []
+    for level in levels:
+        rows = np.flatnonzero(stats[:, 2] >= level)
+        steps.append(stats[rows[0], 0] if len(rows) else None)
+    return steps
+
+
+def print_passed(levels, paths):
+    label = "bestgfit first reached at"
+    width = max(len(p) for p in [label, *paths])
+    print(f"{label:<{width}}" + "".join(f"{level:>12g}" for level in levels))
+    for path in paths:
+        cells = ("never" if s is None else f"{s / 1e6:.2f} M" for s in first_passed(load_stats(path), levels))
+        print(f"{path:<{width}}" + "".join(f"{cell:>12}" for cell in cells))
+
+
 def main(argv):
+    if argv[:1] == ["--passed"]:
+        if len(argv) < 2:
+            print(__doc__)
+            return 2
+        levels = parse_levels(argv[1])
+        paths = stat_files(argv[2:])
+        if paths is None:
+            return 2
+        print_passed(levels, paths)
+        return 0
     plt = pyplot()
     if len(argv) == 0:
-        paths = sorted(glob.glob("*statS*.npy"))
-        if not paths:
-            print("plotstat.py: no statS*.npy file in this folder", file=sys.stderr)
+        paths = stat_files(argv)
+        if paths is None:
             return 2
         colors = np.random.default_rng(1).random((len(paths), 3))
         for path, color in zip(paths, colors):
