@@ -45,12 +45,14 @@ def test_plotave_averages_bestgfit_and_writes_st_file(tmp_path):
 def test_plotstat_passed_prints_the_steps_at_which_bestgfit_first_reached_each_level(tmp_path):
     write_stats(tmp_path, 1, [[1e6, 9, -5, 0, 0, 0], [2.5e6, 9, 120, 0, 0, 0], [4e6, 9, 480, 0, 0, 0]])
     write_stats(tmp_path, 2, [[3e6, 9, 500, 0, 0, 0]])
+    write_stats(tmp_path, 10, [[2e6, 9, -9, 0, 0, 0]])
     result = run_script("plotstat.py", ["--passed", "-5,100,500"], str(tmp_path))
     assert result.returncode == 0, result.stderr
-    header, one, two = result.stdout.splitlines()
+    header, one, two, ten = result.stdout.splitlines()   # in seed order, 2 before 10
     assert header.split()[-3:] == ["-5", "100", "500"]
     assert one.split() == ["statS1.npy", "1.00", "M", "2.50", "M", "never"]
     assert two.split() == ["statS2.npy", "3.00", "M", "3.00", "M", "3.00", "M"]
+    assert ten.split() == ["statS10.npy", "never", "never", "never"]
     assert not list(tmp_path.glob("*.png"))
     bad = run_script("plotstat.py", ["--passed", "5x0"], str(tmp_path))
     assert bad.returncode == 2 and "separated by commas" in bad.stderr and "Traceback" not in bad.stderr

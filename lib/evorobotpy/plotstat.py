@@ -12,7 +12,6 @@ a PNG next to the data.
 """
 import glob
 import re
-import sys
 
 import numpy as np
 
@@ -35,11 +34,10 @@ def seed_order(path):
 
 
 def stat_files(argv):
-    """The files named, or else every statS file in the folder (None if there is none)."""
+    """The files named, or else every statS file in the folder."""
     paths = argv or sorted(glob.glob("*statS*.npy"), key=seed_order)
     if not paths:
-        print("plotstat.py: no statS*.npy file in this folder", file=sys.stderr)
-        return None
+        raise ValueError("no statS*.npy file in this folder")
     return paths
 
 
@@ -74,17 +72,11 @@ def main(argv):
         if len(argv) < 2:
             print(__doc__)
             return 2
-        levels = parse_levels(argv[1])
-        paths = stat_files(argv[2:])
-        if paths is None:
-            return 2
-        print_passed(levels, paths)
+        print_passed(parse_levels(argv[1]), stat_files(argv[2:]))
         return 0
     plt = pyplot()
     if len(argv) == 0:
         paths = stat_files(argv)
-        if paths is None:
-            return 2
         colors = np.random.default_rng(1).random((len(paths), 3))
         for path, color in zip(paths, colors):
             stats = load_stats(path)

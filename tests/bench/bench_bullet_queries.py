@@ -40,15 +40,18 @@ def policy(folder, ini, seed, stock):
     return p
 
 
+def timed_rollout(p):
+    """CPU microseconds per step of 2 episodes of es.py's rollout, and their fitness."""
+    t0 = time.process_time()
+    fitness, steps = p.rollout(2, 100001, collect=False)
+    return (time.process_time() - t0) / steps * 1e6, fitness
+
+
 def time_per_step(folder, ini, seed):
-    """CPU microseconds per step of es.py's rollout on a folder's robot, and the fitness."""
+    """The best of two timed rollouts of a folder's robot with the batched queries."""
     p = policy(folder, ini, seed, False)
-    times = []
-    for _ in range(2):
-        t0 = time.process_time()
-        fitness, steps = p.rollout(2, 100001, collect=False)
-        times.append((time.process_time() - t0) / steps * 1e6)
-    return min(times), fitness
+    runs = [timed_rollout(p) for _ in range(2)]
+    return min(t for t, _ in runs), runs[-1][1]
 
 
 def child(python):
@@ -86,9 +89,8 @@ def main():
         times, fitness = {"batched": [], "stock": []}, {}
         for _ in range(2):
             for kind, p in policies.items():
-                t0 = time.process_time()
-                fitness[kind], steps = p.rollout(2, 100001, collect=False)
-                times[kind].append((time.process_time() - t0) / steps * 1e6)
+                us, fitness[kind] = timed_rollout(p)
+                times[kind].append(us)
         batched, stock = min(times["batched"]), min(times["stock"])
         print(f"{folder:<14} {batched:>16.0f} {stock:>14.0f} {stock / batched:>5.2f}x  "
               f"{fitness['batched'] == fitness['stock']}")
