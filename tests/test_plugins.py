@@ -168,7 +168,7 @@ class Walk(Optimizer):
 
 def config():
     adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=4, noisestddev=0.1, sameenvcond=0,
-                                  evalcenter=1, saveeach=60.0, saveeachg=0)
+                                  pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
     return types.SimpleNamespace(adapt=adapt, path="t.ini")
 
 

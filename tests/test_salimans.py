@@ -12,7 +12,7 @@ from evorobotpy.salimans import Adam, Salimans, centered_ranks
 
 def make_config(**adapt):
     values = dict(maxmsteps=1.0, samplesize=3, stepsize=0.01, noisestddev=0.02, wdecay=0,
-                  sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
+                  sameenvcond=0, pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
     values.update(adapt)
     return types.SimpleNamespace(adapt=types.SimpleNamespace(**values), path="test.ini")
 
@@ -117,6 +117,19 @@ def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
     assert seeds[0] == seeds[1] and seeds[2] == seeds[3] and seeds[0] != seeds[2]
     assert len(set(seeds[:7])) == 4          # 3 pairs + the centroid
     assert seeds[-1] == 7 + 100000 and policy.seeds[-1][1] == 2   # nttrials episodes
+
+
+def test_pairsameenv_zero_gives_each_sample_its_own_episodes(tmp_path):
+    shared, own = QuadraticPolicy(4), QuadraticPolicy(4)
+    for policy, config in ((shared, make_config()), (own, make_config(pairsameenv=False))):
+        algo = Runner(Salimans, policy, config, seed=7, outdir=str(tmp_path))
+        algo.generation_count = 0
+        algo.run_one_generation()
+    seeds = [s for _, _, s in own.seeds[:7]]
+    assert len(set(seeds)) == 7                   # 6 samples + the centroid, all different
+    assert seeds[0] == shared.seeds[0][2]         # sample 0 keeps pair 0's episodes
+    assert seeds[1] == shared.seeds[2][2]         # sample 1 plays those of pair 1's
+    assert own.seeds[-1][2] == 7 + 100000         # post-evaluation unchanged
 
 
 def test_sameenvcond_gives_every_candidate_the_generation_seed(tmp_path):

@@ -55,6 +55,8 @@ ADAPT_OPTIONS = [
     Option("wdecay", int, 0, "1: weight decay, adds 0.005*theta/sigma to the descent direction "
            "(as strong as in the original, whose gradient was not divided by sigma)"),
     Option("sameenvcond", int, 0, "1: every candidate of a generation sees the same episodes"),
+    Option("pairsameenv", bool, True, "OpenAI-ES, sameenvcond = 0: 1 the two samples of an antithetic pair see "
+           "the same episodes; 0 each its own, as in the original (episode luck then enters the gradient)"),
     Option("evalCenter", int, 1, "1: evaluate the centroid each generation (0: skip it)"),
     Option("saveeach", float, 60.0, "minutes between saves of the output files"),
     Option("saveeachg", int, 0, "also save centroid and Adam moments every this many generations (0: off)"),

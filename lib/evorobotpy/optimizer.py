@@ -25,23 +25,27 @@ class Ask:
     center + sigma * noise[b] and center - sigma * noise[b] for b = 0 .. pairs-1 (in that
     order), where noise = seeding.perturbations(seed, generation, pairs, len(center)):
     workers redraw it from the seed, so only the centre travels.
-    `center`, if given, is evaluated too when [ADAPT] evalCenter = 1."""
+    `center`, if given, is evaluated too when [ADAPT] evalCenter = 1.
+    `pairs_share_episodes` False gives each sample of a pair its own episodes."""
     rows: np.ndarray = None
     pairs: int = 0
     center: np.ndarray = None
     sigma: float = 0.0
     noise: np.ndarray = None
+    pairs_share_episodes: bool = True
 
     @property
     def size(self) -> int:
         return 2 * self.pairs if self.pairs else len(self.rows)
 
     def episodes(self, i: int) -> int:
-        """Whose episodes candidate i plays: the two of a pair share theirs; i == size
-        stands for the centre, which plays those of an index after the last candidate's."""
+        """Whose episodes candidate i plays: the two of a pair share theirs (unless
+        `pairs_share_episodes` is False); i == size stands for the centre, which plays
+        those of an index after the last candidate's."""
+        shared = self.pairs and self.pairs_share_episodes
         if i == self.size:
-            return self.pairs if self.pairs else len(self.rows)
-        return i // 2 if self.pairs else i
+            return self.pairs if shared else self.size
+        return i // 2 if shared else i
 
     def candidate(self, i: int, out: np.ndarray = None) -> np.ndarray:
         """The parameters of candidate i (written into `out` for pairs)."""

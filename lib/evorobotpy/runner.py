@@ -75,8 +75,8 @@ class Runner:
         """The jobs of the asked candidates, then of the centre if it is to be evaluated."""
         ntrials = self.policy.ntrials
         if ask.pairs:
-            seeds = [self.episode_seed(t, b) for b in range(ask.pairs)]   # a pair's two signs share it
-            jobs = [Job(ntrials, seed, pair=(t, b, sign)) for b, seed in enumerate(seeds) for sign in (1.0, -1.0)]
+            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(2 * b + k)), pair=(t, b, sign))
+                    for b in range(ask.pairs) for k, sign in enumerate((1.0, -1.0))]
         else:
             jobs = [Job(ntrials, self.episode_seed(t, i), params=row) for i, row in enumerate(ask.rows)]
         if ask.center is not None and self.config.adapt.evalcenter:

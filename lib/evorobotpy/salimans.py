@@ -3,7 +3,8 @@ centred-rank fitness shaping and an Adam step along the estimated gradient.
 
 Generation t, with B pairs and noise std sigma:
   1. perturbations e_b ~ N(0, I), candidates theta + sigma e_b and theta - sigma e_b;
-  2. both members of a pair see the same episodes (all candidates do if sameenvcond);
+  2. both members of a pair see the same episodes (all candidates do if sameenvcond;
+     with pairsameenv = 0 each sample sees its own, as in the original);
   3. utilities u = rank/(2B-1) - 0.5 (rank 0 = worst), pair weight w_b = u+ - u-;
   4. the centroid is evaluated (unless evalCenter = 0) and the better of it and the
      best sample is post-evaluated on nttrials fixed episodes (seed + 100000);
@@ -42,7 +43,8 @@ class Salimans(Optimizer):
     def ask(self, generation: int) -> Ask:
         """Antithetic pairs around theta; any process can redraw the noise from (seed, t)."""
         self.noise = seeding.perturbations(self.seed, generation, self.pairs, len(self.theta))
-        return Ask(pairs=self.pairs, center=self.theta, sigma=self.sigma, noise=self.noise)
+        return Ask(pairs=self.pairs, center=self.theta, sigma=self.sigma, noise=self.noise,
+                   pairs_share_episodes=self.config.adapt.pairsameenv)
 
     def tell(self, fitness: np.ndarray) -> dict:
         openai_es.update(self.theta, self.adam, self.noise, fitness, self.sigma,

@@ -27,7 +27,7 @@ QuadraticPolicy = runpy.run_path(os.path.join(HERE, "..", "fake_policy.py"))["Qu
 
 def per_generation_ms(nparams, pairs=20, generations=10):
     adapt = types.SimpleNamespace(maxmsteps=1e9, samplesize=pairs, stepsize=0.01, noisestddev=0.02,
-                                  wdecay=1, sameenvcond=0, evalcenter=1, saveeach=60.0, saveeachg=0)
+                                  wdecay=1, sameenvcond=0, pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
     config = types.SimpleNamespace(adapt=adapt, path="bench")
     with tempfile.TemporaryDirectory() as folder:
         algo = Runner(Salimans, QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
