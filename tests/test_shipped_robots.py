@@ -28,6 +28,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xhalfcheetah", "halfcheetah.ini", 1, None),
     ("xant", "ant.ini", 2, None),
     ("xant", "ant.ini", 1, None),
+    ("xant/unpaired", "../ant-unpaired.ini", 3, None),   # each sample its own episodes (xant/README)
     ("xwalker", "walker.ini", 2, None),
     ("xhumanoid", "humanoid.ini", 1, None),
 ]
