@@ -83,6 +83,39 @@ def test_unfinished_checkpoint_without_the_queued_post_evaluation(workdir):
                        "lacks", "delete it")
 
 
+def test_resuming_with_other_options_names_them(workdir):
+    """A checkpoint records the options that shape the run: resuming it with another .ini
+    is refused, naming each difference; a raised budget (maxmsteps) or other workers are
+    not differences, so a finished run can be extended."""
+    write_ini(workdir, CARTPOLE)
+    assert run_es(["-f", "test.ini", "-s", "1"], workdir).returncode == 0
+    longer = CARTPOLE.replace("maxmsteps = 0.002", "maxmsteps = 0.004")
+    write_ini(workdir, longer.replace("nhiddens = 3", "nhiddens = 3\nnttrials = 2\n")
+              .replace("[POLICY]", "pairsameenv = 0\nworkers = 2\n[POLICY]"))
+    assert_clean_error(run_es(["-f", "test.ini", "-s", "1"], workdir), "checkpointS1.npz",
+                       "[ADAPT] pairsameenv = 1 there, 0 here", "[POLICY] nttrials = 0 there, 2 here",
+                       "the .ini that started it")
+    write_ini(workdir, longer.replace("[POLICY]", "workers = 2\n[POLICY]"))
+    resumed = run_es(["-f", "test.ini", "-s", "1"], workdir)
+    assert resumed.returncode == 0 and "Resuming seed 1" in resumed.stdout, resumed.stderr
+
+
+def test_an_option_the_checkpoint_does_not_record_counts_as_its_default(workdir):
+    """A checkpoint written before an option existed: the option had its default then."""
+    import json
+    from evorobotpy import runs
+    from evorobotpy.config import from_options
+    config = from_options(environment="CartPole-v1", nhiddens=3)
+    record = runs.options_of(config)
+    del record["ADAPT"]["pairsameenv"]
+    ckpt = {"options": np.array(json.dumps(record))}
+    assert runs.option_differences(ckpt, config) == []
+    assert runs.option_differences(ckpt, from_options(environment="CartPole-v1", nhiddens=3,
+                                                      pairsameenv=0)) == [
+        "[ADAPT] pairsameenv = 1 there, 0 here"]
+    assert runs.option_differences({}, from_options(environment="Acrobot-v1")) == []   # no record
+
+
 DISCRIM = """[ADAPT]
 environment = ErDiscrim
 maxmsteps = 0.01

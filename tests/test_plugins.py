@@ -3,13 +3,13 @@ a file outside the toolkit, with es.py's bookkeeping, files, workers and exact r
 a name that does not resolve, or a class that is not an optimizer, is one line, exit 2."""
 import os
 import textwrap
-import types
 
 import numpy as np
 import pytest
 
 from conftest import run_es, write_ini
 from evorobotpy.algorithms import resolve
+from evorobotpy.config import from_options
 from evorobotpy.errors import UsageError
 from evorobotpy.optimizer import Ask, Optimizer
 from evorobotpy.runner import Runner
@@ -167,9 +167,7 @@ class Walk(Optimizer):
 
 
 def config():
-    adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=4, noisestddev=0.1, sameenvcond=0,
-                                  pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
-    return types.SimpleNamespace(adapt=adapt, path="t.ini")
+    return from_options("t.ini", environment="Quadratic", maxmsteps=1.0, samplesize=4, noisestddev=0.1)
 
 
 def test_a_plugin_resumes_exactly_from_its_checkpoint(tmp_path):

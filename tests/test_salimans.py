@@ -1,20 +1,19 @@
 """OpenAI-ES: ranks, Adam and one whole generation checked against a hand computation."""
 import math
-import types
 
 import numpy as np
 import pytest
 
 from fake_policy import QuadraticPolicy
+from evorobotpy.config import from_options
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Adam, Salimans, centered_ranks
 
 
 def make_config(**adapt):
-    values = dict(maxmsteps=1.0, samplesize=3, stepsize=0.01, noisestddev=0.02, wdecay=0,
-                  sameenvcond=0, pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
+    values = dict(maxmsteps=1.0, samplesize=3, stepsize=0.01, noisestddev=0.02, wdecay=0)
     values.update(adapt)
-    return types.SimpleNamespace(adapt=types.SimpleNamespace(**values), path="test.ini")
+    return from_options("test.ini", environment="Quadratic", **values)
 
 
 def test_centered_ranks_by_hand():
@@ -121,10 +120,13 @@ def test_pairs_share_episodes_and_posteval_uses_fixed_seed(tmp_path):
 
 def test_pairsameenv_zero_gives_each_sample_its_own_episodes(tmp_path):
     shared, own = QuadraticPolicy(4), QuadraticPolicy(4)
-    for policy, config in ((shared, make_config()), (own, make_config(pairsameenv=False))):
+    headers = []
+    for policy, config in ((shared, make_config()), (own, make_config(pairsameenv=0))):
         algo = Runner(Salimans, policy, config, seed=7, outdir=str(tmp_path))
         algo.generation_count = 0
         algo.run_one_generation()
+        headers.append(algo.optimizer.header())
+    assert "pairSameEnv" not in headers[0] and "sameEnvCond 0 pairSameEnv 0 nparams" in headers[1]
     seeds = [s for _, _, s in own.seeds[:7]]
     assert len(set(seeds)) == 7                   # 6 samples + the centroid, all different
     assert seeds[0] == shared.seeds[0][2]         # sample 0 keeps pair 0's episodes

@@ -306,6 +306,7 @@ class Coevo2:
     def save_checkpoint(self):
         files.save_npz(
             self.checkpoint_path(), algorithm=np.array(self.name),
+            options=runs.recorded_options(self.config),
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
             steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
             stats=np.asarray(self.stats, dtype=np.float64), last=np.array(json.dumps(self.last)),
@@ -322,6 +323,7 @@ class Coevo2:
             if int(ckpt["steps"]) >= self.budget or int(ckpt["generation"]) >= self.generations:
                 return False
             runs.check_origin(ckpt, path, self.name, self.policy.nparams)
+            runs.check_options(ckpt, path, self.config)
             self.generation_count = int(ckpt["generation"])
             self.steps = int(ckpt["steps"])
             self.elapsed_before = float(ckpt["runtime"])

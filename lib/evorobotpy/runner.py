@@ -245,6 +245,7 @@ class Runner:
         t, params, figures = self.pending or (0, None, {})
         files.save_npz(
             self.checkpoint_path(), algorithm=np.array(self.optimizer.name),
+            options=runs.recorded_options(self.config),
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
             steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
             bestfit=np.float64(self.bestfit), bestgfit=np.float64(self.bestgfit),
@@ -266,6 +267,7 @@ class Runner:
             return False   # that run is complete: start a new one
         try:
             runs.check_origin(ckpt, path, self.optimizer.name, self.policy.nparams)
+            runs.check_options(ckpt, path, self.config)
             self.generation_count = int(ckpt["generation"])
             self.steps = int(ckpt["steps"])
             self.elapsed_before = float(ckpt["runtime"])

@@ -6,6 +6,7 @@ any moment resumes from the last one and gives the files an uninterrupted run gi
 Ctrl-C or SIGTERM during a run asks it to stop at the end of the generation, with its
 output files written as well (a second one stops it at once, checkpoint kept).
 """
+import json
 import os
 import signal
 import sys
@@ -14,6 +15,7 @@ import time
 
 import numpy as np
 
+from evorobotpy.config import SECTIONS
 from evorobotpy.errors import StoppedOnRequest, UsageError
 
 
@@ -33,6 +35,60 @@ def check_origin(ckpt: dict, path: str, algorithm: str, nparams: int) -> None:
         raise UsageError(f"the checkpoint {path} is from another algorithm or network "
                          f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); "
                          f"delete it to start afresh")
+
+
+# Options that change no number of a run: where and how it runs, when files are written,
+# and its budget (raised to extend a finished run). Every other option is recorded in the
+# checkpoint, so that resuming with another .ini cannot silently change the run.
+NEUTRAL_OPTIONS = {"workers", "backend", "ray_address", "saveeach", "saveeachg", "fromgeneration",
+                   "import", "maxmsteps", "generations"}
+
+
+def options_of(config) -> dict:
+    """{section: {option: value}} of the options that shape a run's numbers."""
+    record = {section: {o.name: getattr(config, section.lower()).values[o.name.lower()]
+                        for o in options if o.name.lower() not in NEUTRAL_OPTIONS}
+              for section, options in SECTIONS.items()}
+    record["TASK"] = dict(config.task)
+    return record
+
+
+def recorded_options(config) -> np.ndarray:
+    """options_of(config) as JSON text, for the checkpoint."""
+    return np.array(json.dumps(options_of(config), sort_keys=True))
+
+
+def option_differences(ckpt: dict, config) -> list:
+    """'[SECTION] name = there there, here here' for each option the checkpoint records
+    with another value than `config`'s. An option it does not record (one added to
+    es.py after it was written) counts as having its default; [TASK] entries as unset."""
+    if "options" not in ckpt:   # written before checkpoints recorded their options
+        return []
+    recorded, now = json.loads(str(ckpt["options"])), options_of(config)
+    defaults = {section: {o.name: o.default for o in options} for section, options in SECTIONS.items()}
+    defaults["TASK"] = {}
+    differences = []
+    for section, values in now.items():
+        there = recorded.get(section, {})
+        names = sorted(set(values) | set(there)) if section == "TASK" else values
+        for name in names:
+            old = there.get(name, defaults[section].get(name, "(unset)"))
+            new = values.get(name, "(unset)")
+            if old != new:
+                differences.append(f"[{section}] {name} = {_ini_text(old)} there, {_ini_text(new)} here")
+    return differences
+
+
+def _ini_text(value) -> str:
+    return str(int(value)) if isinstance(value, bool) else f"{value}"
+
+
+def check_options(ckpt: dict, path: str, config) -> None:
+    """UsageError if the checkpoint was written with other options than `config`'s."""
+    differences = option_differences(ckpt, config)
+    if differences:
+        raise UsageError(f"the checkpoint {path} was written with other options ({'; '.join(differences)}); "
+                         f"resume with the .ini that started it, or delete it to start afresh")
 
 
 def missing_entry(path: str, err: KeyError) -> UsageError:

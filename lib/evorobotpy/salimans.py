@@ -36,9 +36,11 @@ class Salimans(Optimizer):
 
     def header(self) -> str:
         a = self.config.adapt
+        # the original's line; pairSameEnv (not an option there) only when not the default
+        unpaired = "" if a.pairsameenv else " pairSameEnv 0"
         return (f"Salimans: seed {self.seed} maxmsteps {a.maxmsteps:g} batchSize {self.pairs} "
                 f"stepsize {a.stepsize:g} noiseStdDev {self.sigma:g} wdecay {a.wdecay} "
-                f"sameEnvCond {a.sameenvcond} nparams {len(self.theta)}")
+                f"sameEnvCond {a.sameenvcond}{unpaired} nparams {len(self.theta)}")
 
     def ask(self, generation: int) -> Ask:
         """Antithetic pairs around theta; any process can redraw the noise from (seed, t)."""

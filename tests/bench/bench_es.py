@@ -15,8 +15,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # CPU time of one thread, l
 import runpy  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
-import types  # noqa: E402
 
+from evorobotpy.config import from_options  # noqa: E402
 from evorobotpy.runner import Runner  # noqa: E402
 from evorobotpy.salimans import Salimans  # noqa: E402
 
@@ -26,9 +26,8 @@ QuadraticPolicy = runpy.run_path(os.path.join(HERE, "..", "fake_policy.py"))["Qu
 
 
 def per_generation_ms(nparams, pairs=20, generations=10):
-    adapt = types.SimpleNamespace(maxmsteps=1e9, samplesize=pairs, stepsize=0.01, noisestddev=0.02,
-                                  wdecay=1, sameenvcond=0, pairsameenv=True, evalcenter=1, saveeach=60.0, saveeachg=0)
-    config = types.SimpleNamespace(adapt=adapt, path="bench")
+    config = from_options("bench", environment="Quadratic", maxmsteps=1e9, samplesize=pairs,
+                          stepsize=0.01, noisestddev=0.02, wdecay=1)
     with tempfile.TemporaryDirectory() as folder:
         algo = Runner(Salimans, QuadraticPolicy(nparams, record=False), config, seed=1, outdir=folder)
         algo.started = time.time()
