@@ -59,8 +59,8 @@ def recorded_options(config) -> np.ndarray:
 
 
 def option_differences(ckpt: dict, config) -> list:
-    """'[SECTION] name = there there, here here' for each option the checkpoint records
-    with another value than `config`'s. An option it does not record (one added to
+    """'[SECTION] name = A there, B here' for each option that the checkpoint records
+    with a value A other than `config`'s B. An option it does not record (one added to
     es.py after it was written) counts as having its default; [TASK] entries as unset."""
     if "options" not in ckpt:   # written before checkpoints recorded their options
         return []
