@@ -116,6 +116,14 @@ def test_an_option_the_checkpoint_does_not_record_counts_as_its_default(workdir)
     assert runs.option_differences({}, from_options(environment="Acrobot-v1")) == []   # no record
 
 
+def test_the_options_left_out_of_the_record_are_options():
+    """A misspelt name in NEUTRAL_OPTIONS would leave that option checked by mistake."""
+    from evorobotpy import runs
+    from evorobotpy.config import SECTIONS
+    names = {o.name.lower() for options in SECTIONS.values() for o in options}
+    assert runs.NEUTRAL_OPTIONS <= names, runs.NEUTRAL_OPTIONS - names
+
+
 DISCRIM = """[ADAPT]
 environment = ErDiscrim
 maxmsteps = 0.01
