@@ -31,6 +31,7 @@ class RobotQueries:
         self.joint_ids = [j.jointIndex for j in joints]
         self.lower = np.array([j.lowerLimit for j in joints])
         self.upper = np.array([j.upperLimit for j in joints])
+        self.span = self.upper - self.lower
         # the parts in the stock order (the dict's), grouped by body for the queries
         self.part_rows = {}   # body -> (rows of the parts that are links, their link ids)
         self.base_rows = []   # (row, body) of the parts that are a body's base
@@ -81,17 +82,19 @@ class RobotQueries:
                                            forces=torques.tolist(), physicsClientId=self.client)
 
     def part_positions(self) -> np.ndarray:
-        """Every part's position (the centre of mass of a link), in the stock order, flat."""
-        xyz = np.empty((self.nparts, 3))
+        """Every part's position (the centre of mass of a link), in the stock order: one
+        row per part."""
+        positions = [None] * self.nparts
         for row, body in self.base_rows:
-            xyz[row] = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]
+            positions[row] = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]
         for body, (rows, links) in self.part_rows.items():
             states = pybullet.getLinkStates(body, links, physicsClientId=self.client)
-            xyz[rows] = [state[0] for state in states]
-        return xyz.flatten()
+            for row, state in zip(rows, states):
+                positions[row] = state[0]
+        return np.array(positions)
 
     def torso_pose_and_speed(self) -> tuple:
-        """The torso's (x, y, z, quaternion) and linear velocity, as the stock
+        """The torso's position, quaternion and linear velocity (tuples), as the stock
         get_pose() and speed() give them."""
         body, link = self.torso
         if link == -1:
@@ -100,7 +103,7 @@ class RobotQueries:
         else:
             state = pybullet.getLinkState(body, link, computeLinkVelocity=1, physicsClientId=self.client)
             xyz, quaternion, velocity = state[0], state[1], state[6]
-        return np.array([*xyz, *quaternion]), np.array(velocity)
+        return xyz, quaternion, velocity
 
     def calc_state(self) -> np.ndarray:
         """The stock observation, with the attributes that the rewards read set as the
@@ -110,16 +113,16 @@ class RobotQueries:
         position = np.array([s[0] for s in states])
         velocity = np.array([s[1] for s in states])
         joints = np.empty(2 * len(states), dtype=np.float32)
-        joints[0::2] = 2 * (position - self.lower) / (self.upper - self.lower) - 1.0
+        joints[0::2] = 2 * (position - self.lower) / self.span - 1.0
         joints[1::2] = 0.1 * velocity
         robot.joint_speeds = joints[1::2]
         robot.joints_at_limit = np.count_nonzero(np.abs(joints[0::2]) > 0.99)
 
         parts = self.part_positions()
-        pose, speed = self.torso_pose_and_speed()
-        robot.body_real_xyz = pose[:3]
-        robot.body_xyz = (mean(parts[0::3]), mean(parts[1::3]), pose[2])   # the torso's own z
-        robot.body_rpy = pybullet.getEulerFromQuaternion(pose[3:])
+        xyz, quaternion, speed = self.torso_pose_and_speed()
+        robot.body_real_xyz = np.array(xyz)
+        robot.body_xyz = (mean(parts[:, 0]), mean(parts[:, 1]), xyz[2])   # the torso's own z
+        robot.body_rpy = pybullet.getEulerFromQuaternion(quaternion)
         z = robot.body_xyz[2]
         if robot.initial_z is None:
             robot.initial_z = z
@@ -127,10 +130,12 @@ class RobotQueries:
         to_target_y = robot.walk_target_y - robot.body_xyz[1]
         to_target_x = robot.walk_target_x - robot.body_xyz[0]
         robot.walk_target_theta = np.arctan2(to_target_y, to_target_x)
-        robot.walk_target_dist = np.linalg.norm([to_target_y, to_target_x])
+        to_target = np.array([to_target_y, to_target_x])
+        robot.walk_target_dist = np.sqrt(to_target.dot(to_target))   # np.linalg.norm's own steps
         heading = robot.walk_target_theta - yaw
         # the body's velocity turned into the torso's heading
-        turn = np.array([[np.cos(-yaw), -np.sin(-yaw), 0], [np.sin(-yaw), np.cos(-yaw), 0], [0, 0, 1]])
+        cos, sin = np.cos(-yaw), np.sin(-yaw)
+        turn = np.array([[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]])
         vx, vy, vz = np.dot(turn, speed)
         more = np.array([z - robot.initial_z, np.sin(heading), np.cos(heading),
                          0.3 * vx, 0.3 * vy, 0.3 * vz, roll, pitch], dtype=np.float32)

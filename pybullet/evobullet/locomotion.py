@@ -233,7 +233,7 @@ class EvoHumanoidEnv(EvolutionStepMixin, HumanoidBulletEnv):
 
     def reward_terms(self, action, progress):
         if self.episode_steps <= self.CLIPPED_PROGRESS_STEPS:
-            progress = float(np.clip(progress, -1.0, 1.0))
+            progress = min(max(progress, -1.0), 1.0)   # np.clip's result, without its dispatch
         return {"progress": progress, "alive": 1.0, "feet": self.feet_term(),
                 "joints_at_limit": self.joint_limit_cost(),
                 "angle": -0.1 * self.angle_to_target ** 2}
