@@ -188,3 +188,20 @@ def test_overlapped_post_evaluation_reports_what_an_immediate_one_would(tmp_path
     # the post-evaluation of generation t ran first among generation t+1's evaluations
     seeds = [seed for _, _, seed in overlapped.policy.seeds]
     assert seeds[7] == 3 + 100000 and seeds[8] != 3 + 100000
+
+
+def test_fit_file_written_while_a_report_waits_describes_the_last_reported_generation(tmp_path):
+    """A save between generations (time-based or on SIGTERM) finds generation t+1 evaluated
+    and its report waiting for its post-evaluation: S<s>.fit must give generation t's
+    steps and best fitnesses, those of its stat row, not counts that include t+1's."""
+    algo = Runner(Salimans, QuadraticPolicy(5), make_config(), seed=3, outdir=str(tmp_path))
+    algo.advance()
+    algo.advance()      # generation 2 evaluated; generation 1 reported
+    assert algo.reported == 1 and algo.pending is not None and algo.steps > algo.stats[-1][0]
+    algo.save()
+    fit = (tmp_path / "S3.fit").read_text().split()
+    row = algo.stats[-1]
+    assert fit[fit.index("gen") + 1] == "1"
+    assert int(fit[fit.index("eval") + 1]) == row[0]
+    assert fit[fit.index("bestfit") + 1] == f"{row[1]:.2f}"
+    assert fit[fit.index("bestgfit") + 1] == f"{row[2]:.2f}"

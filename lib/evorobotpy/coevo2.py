@@ -94,6 +94,7 @@ class Coevo2:
         self.match_seed = match_seed(seed)
         self.generation_count, self.steps, self.stats = 0, 0, []
         self.elapsed_before = 0.0   # run time spent before the last resume
+        self.started = time.time()  # reset when the generation loop starts
         self.last, self.reported = {}, 0   # figures and number of the last reported generation
 
     # --- state -----------------------------------------------------------------------

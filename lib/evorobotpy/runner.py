@@ -38,6 +38,7 @@ class Runner:
         self.bestgfit, self.bestgsol = NO_FITNESS, None
         self.stats = []
         self.elapsed_before = 0.0   # run time spent before the last resume
+        self.started = time.time()  # reset when the generation loop starts
         self.queued = None          # the candidate queued by this generation's post_evaluate
         self.pending = None         # (generation, candidate or None, figures) awaiting its report
         self.last, self.reported = {}, 0   # figures and number of the last reported generation
@@ -156,18 +157,23 @@ class Runner:
         """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
         figures["gfit"] = float(gfit)
         row = [self.steps, self.bestfit, self.bestgfit] + [figures[c] for c in self.optimizer.stat_columns]
-        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(figures)}"
+        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(row, figures)}"
 
-    def summary(self, figures: dict) -> str:
-        return (f"bestfit {self.bestfit:.2f} bestgfit {self.bestgfit:.2f} "
-                + self.optimizer.summary.format(**figures))
+    def summary(self, row, figures: dict) -> str:
+        """The figures of a console line, from the generation's stat row and figures."""
+        return f"bestfit {row[1]:.2f} bestgfit {row[2]:.2f} " + self.optimizer.summary.format(**figures)
 
     def fit_line(self) -> str:
+        """S<s>.fit: the last reported generation as its stat row has it. The steps and
+        best fitnesses of the generation evaluated after it, whose report still waits for
+        its post-evaluation, are left out."""
+        row = self.stats[-1]
+        steps = int(row[0])
         if self.optimizer.fit_head == "progress":
-            head = runs.progress(self.seed, self.steps, self.budget, self.reported)
+            head = runs.progress(self.seed, steps, self.budget, self.reported)
         else:
-            head = f"Seed {self.seed} gen {self.reported} eval {self.steps}"
-        return f"{head} {self.summary(self.last)} runtime {self.runtime():.2f}"
+            head = f"Seed {self.seed} gen {self.reported} eval {steps}"
+        return f"{head} {self.summary(row, self.last)} runtime {self.runtime():.2f}"
 
     # --- the run ---------------------------------------------------------------------
     def path(self, name: str) -> str:
