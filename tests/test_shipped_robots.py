@@ -31,6 +31,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xant/unpaired", "../ant-unpaired.ini", 3, None),   # each sample its own episodes (xant/README)
     ("xwalker", "walker.ini", 2, None),
     ("xhumanoid", "humanoid.ini", 1, None),
+    ("xhumanoid/unpaired", "../humanoid-unpaired.ini", 2, None),   # (xhumanoid/README)
 ]
 
 
