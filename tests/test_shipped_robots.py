@@ -65,14 +65,14 @@ def test_shipped_predprey_snapshots_replay_as_stored():
     assert "warning" not in result.stdout      # every replayed match equals its stored fitness
 
 
-# The level of the original toolkit's seed-1 robot in each folder, replayed over 20
-# episodes, and the seed of our best shipped robot that reaches it (None: none yet; the
-# folder's README says where its run stands), with the subfolder its files are in if
-# they were written with -d.
+# The level of the original toolkit's seed-1 robot in each experiment, replayed over 20
+# episodes: the folder of our best shipped robot that reaches it (named as in SHIPPED),
+# the .ini relative to that folder, the level, and the robot's seed (None: none yet; the
+# folder's README says where its run stands).
 ORIGINAL_LEVEL = {
     "xhopper": ("hopper.ini", 1750, 1),
     "xhalfcheetah": ("halfcheetah.ini", 1300, 1),
-    "xant": ("ant-unpaired.ini", 1600, 3, "unpaired"),   # each sample its own episodes (xant/README)
+    "xant/unpaired": ("../ant-unpaired.ini", 1600, 3),   # each sample its own episodes (xant/README)
     "xwalker": ("walker.ini", 630, 2),
     "xhumanoid": ("humanoid.ini", 1500, None),
     "xdpole": ("ErDpole.ini", 680, 1),
@@ -83,15 +83,15 @@ ORIGINAL_LEVEL = {
 
 @pytest.mark.parametrize("folder", sorted(ORIGINAL_LEVEL))
 def test_best_shipped_robot_reaches_the_originals_level_over_20_episodes(folder, tmp_path):
-    ini, level, seed, *subfolder = ORIGINAL_LEVEL[folder]
+    ini, level, seed = ORIGINAL_LEVEL[folder]
     if seed is None:
         pytest.skip(f"{folder}: no shipped robot at the original's level ({level}) yet")
     text = open(os.path.join(ROOT, folder, ini)).read()
     text, count = re.subn(r"(?m)^nttrials\s*=.*$", "nttrials = 20", text)
     assert count == 1, f"{ini} sets nttrials once"
-    (tmp_path / ini).write_text(text)
-    genotype = os.path.join(ROOT, folder, *subfolder, f"bestgS{seed}.npy")
-    result = run_es(["-f", ini, "-s", seed, "-t", genotype], str(tmp_path), timeout=900)
+    (tmp_path / "replay20.ini").write_text(text)
+    genotype = os.path.join(ROOT, folder, f"bestgS{seed}.npy")
+    result = run_es(["-f", "replay20.ini", "-s", seed, "-t", genotype], str(tmp_path), timeout=900)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "Test Episodes 20" in result.stdout
     replayed = float(re.search(r"Postevaluation: Average Fitness (\S+)", result.stdout).group(1))
