@@ -58,6 +58,8 @@ ADAPT_OPTIONS = [
     Option("pairsameenv", bool, True, "OpenAI-ES, sameenvcond = 0: 1 the two samples of an antithetic pair see "
            "the same episodes; 0 each its own, as in the original (episode luck then enters the gradient)"),
     Option("evalCenter", int, 1, "1: evaluate the centroid each generation (0: skip it)"),
+    Option("normposteval", bool, False, "1: only post-evaluation episodes feed the normalisation statistics, all "
+           "of them, as in the original's later openaies.py (0: any episode, each with probability 0.01)"),
     Option("saveeach", float, 60.0, "minutes between saves of the output files"),
     Option("saveeachg", int, 0, "also save centroid and Adam moments every this many generations (0: off)"),
     Option("fromgeneration", int, 0, "kept for old .ini files; a killed run resumes from its checkpoint instead"),
@@ -248,6 +250,8 @@ def _validate(config):
         (a.generations >= 1, "[ADAPT] generations must be >= 1"),
         (p.ntrials >= 1, "[POLICY] ntrials must be >= 1"),
         (p.nttrials >= 0, "[POLICY] nttrials must be >= 0"),
+        (p.nttrials >= 1 or not (a.normposteval and p.normalize),
+         "[ADAPT] normposteval = 1 needs post-evaluation episodes: [POLICY] nttrials >= 1"),
         (p.maxsteps >= 1, "[POLICY] maxsteps must be >= 1"),
         (p.nhiddens >= 0, "[POLICY] nhiddens must be >= 0"),
         # a recurrent or LSTM layer of no units is no network (0 hidden units is a

@@ -32,6 +32,7 @@ import numpy as np
 
 from evorobotpy import problems, seeding
 from evorobotpy.errors import UsageError
+from evorobotpy.policy import Collect
 
 
 @dataclasses.dataclass
@@ -40,6 +41,7 @@ class Job:
     seed: int                      # episode seed
     params: np.ndarray = None      # explicit parameters, or
     pair: tuple = None             # (generation, pair index, sign) of the context's centroid
+    collect: int = Collect.SAMPLED  # which episodes feed the normalisation statistics
 
 
 @dataclasses.dataclass
@@ -94,7 +96,7 @@ def job_params(job: Job, context: Context, scratch: Scratch) -> np.ndarray:
 def run_job(policy, job: Job, context: Context, scratch: Scratch) -> Result:
     policy.set_params(job_params(job, context, scratch))
     start = time.perf_counter()
-    fitness, steps = policy.rollout(job.ntrials, job.seed)
+    fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect)
     return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
 
 
@@ -105,17 +107,19 @@ def pack_jobs(jobs: list) -> dict:
             "seed": np.array([job.seed for job in jobs], dtype=np.int64),
             "pair": np.array([pair[:2] for pair in pairs], dtype=np.int64).reshape(-1, 2),
             "sign": np.array([pair[2] for pair in pairs], dtype=np.float64),
+            "collect": np.array([job.collect for job in jobs], dtype=np.int64),
             "params": {i: job.params for i, job in enumerate(jobs) if job.params is not None}}
 
 
 def unpack_jobs(packed: dict) -> list:
     jobs = []
-    for i, (ntrials, seed) in enumerate(zip(packed["ntrials"].tolist(), packed["seed"].tolist())):
+    columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["collect"].tolist())
+    for i, (ntrials, seed, collect) in enumerate(columns):
         if i in packed["params"]:
-            jobs.append(Job(ntrials, seed, params=packed["params"][i]))
+            jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect))
         else:
             t, index = packed["pair"][i].tolist()
-            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i]))))
+            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i])), collect=collect))
     return jobs
 
 

@@ -8,6 +8,8 @@ Kinds: GymPolicy (Box actions), GymPolicyDiscr (discrete actions: argmax of the
 outputs), BulletPolicy (PyBullet locomotors, Box actions) and ErPolicy (the C++ Er
 tasks, which read and write the same buffers and can run a whole episode in C++).
 """
+import enum
+
 import numpy as np
 
 import net
@@ -15,6 +17,17 @@ from evorobotpy import classic_twins, seeding
 from evorobotpy.errors import UsageError
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
+
+
+class Collect(enum.IntEnum):
+    """Which episodes of a rollout feed the normalisation statistics (False and True
+    mean NONE and SAMPLED)."""
+    NONE = 0
+    SAMPLED = 1   # each with probability NORMALIZATION_EPISODE_PROBABILITY, as the original
+    ALL = 2       # every one (the original's later revision: its post-evaluations)
+
+
+EPISODE_SHARE = {Collect.NONE: 0.0, Collect.SAMPLED: NORMALIZATION_EPISODE_PROBABILITY, Collect.ALL: 1.0}
 DISPLAY_DOUBLES = 1000      # room for 100 drawing records of an Er task
 
 
@@ -124,23 +137,25 @@ class Policy:
             self.set_normalization_vector(state["norm_vector"])
 
     # --- evaluation ----------------------------------------------------------------
-    def rollout(self, ntrials: int, seed: int, collect: bool = True, watcher=None, report=None) -> tuple:
+    def rollout(self, ntrials: int, seed: int, collect: Collect = Collect.SAMPLED, watcher=None,
+                report=None) -> tuple:
         """Mean return and total steps over `ntrials` episodes.
 
         `seed` seeds the environment, the network's noise and the choice of the episodes
-        that feed the normalisation statistics (when `collect`). `watcher(trial, step,
-        reward, total)` is called after every step (rendering) and `report(trial, return,
-        steps)` after every episode, when given.
+        that feed the normalisation statistics (`collect` says which may). `watcher(trial,
+        step, reward, total)` is called after every step (rendering) and `report(trial,
+        return, steps)` after every episode, when given.
         """
         self.seed_episodes(seed)
-        gathering = self.normalize and collect
+        share = EPISODE_SHARE[Collect(collect)] if self.normalize else 0.0
+        gathering = share > 0.0
         picks = seeding.generator(seed, seeding.NORMALIZE).random(ntrials) if gathering else None
         total_return, total_steps = 0.0, 0
         self.collected_stats = None
         zeros = np.zeros(self.ninputs)
         batch = None if gathering or watcher else self.all_episodes(ntrials)
         for trial in range(ntrials):
-            gather = gathering and picks[trial] < NORMALIZATION_EPISODE_PROBABILITY
+            gather = gathering and picks[trial] < share   # picks are in [0, 1)
             if gather:
                 if self.collected_stats is None:
                     self.net.setNormalizationStats(zeros, zeros, 0.0)

@@ -21,6 +21,7 @@ import numpy as np
 from evorobotpy import files, runs, seeding
 from evorobotpy.evaluation import Context, Job, Result, SerialEvaluator
 from evorobotpy.optimizer import Ask
+from evorobotpy.policy import Collect
 
 NO_FITNESS = -999999999.0
 
@@ -75,13 +76,18 @@ class Runner:
     def jobs(self, ask: Ask, t: int) -> list:
         """The jobs of the asked candidates, then of the centre if it is to be evaluated."""
         ntrials = self.policy.ntrials
+        # normposteval leaves the statistics to the post-evaluations
+        collect = Collect.NONE if self.config.adapt.normposteval else Collect.SAMPLED
         if ask.pairs:
-            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(2 * b + k)), pair=(t, b, sign))
+            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(2 * b + k)), pair=(t, b, sign),
+                        collect=collect)
                     for b in range(ask.pairs) for k, sign in enumerate((1.0, -1.0))]
         else:
-            jobs = [Job(ntrials, self.episode_seed(t, i), params=row) for i, row in enumerate(ask.rows)]
+            jobs = [Job(ntrials, self.episode_seed(t, i), params=row, collect=collect)
+                    for i, row in enumerate(ask.rows)]
         if ask.center is not None and self.config.adapt.evalcenter:
-            jobs.append(Job(ntrials, self.episode_seed(t, ask.episodes(ask.size)), params=ask.center))
+            jobs.append(Job(ntrials, self.episode_seed(t, ask.episodes(ask.size)), params=ask.center,
+                            collect=collect))
         return jobs
 
     def generation(self) -> dict:
@@ -119,7 +125,8 @@ class Runner:
             self.queued = np.array(params, dtype=np.float64)
 
     def post_evaluation_job(self, params: np.ndarray) -> Job:
-        return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params)
+        collect = Collect.ALL if self.config.adapt.normposteval else Collect.SAMPLED
+        return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params, collect=collect)
 
     def finish_pending(self, gfit: float = float("nan")) -> None:
         """The pending generation's report, now that its post-evaluated fitness is known."""
