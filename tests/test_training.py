@@ -160,6 +160,9 @@ def test_a_signal_to_the_group_stops_after_the_generation_with_files_written_and
     # the files are those of the checkpoint's generation, not of an earlier save
     rows = np.load(stopped / "statS3.npy").reshape(-1, 6)
     assert len(rows) == int(ckpt["reported"]) and rows[-1, 0] == ckpt["stats"][-1, 0]
+    # with nttrials > 0 the last generation's post-evaluation waits for the resume; the message says so
+    assert int(ckpt["reported"]) == int(ckpt["generation"]) - 1
+    assert f"resume (generation {int(ckpt['generation'])}'s post-evaluation and line come first)" in stderr
 
     resumed = run_es(["-f", "test.ini", "-s", "3"], str(stopped))
     assert resumed.returncode == 0, resumed.stderr

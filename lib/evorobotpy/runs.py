@@ -132,9 +132,14 @@ class StopRequests:
         self.previous = {}
 
     def stopped(self, run) -> StoppedOnRequest:
+        last = run.generation_count
+        # es.py post-evaluates a generation with the next one's jobs, so the last line
+        # printed (and the last row of the files) can be one generation behind
+        behind = getattr(run, "reported", last) < last
+        then = f" (generation {last}'s post-evaluation and line come first)" if behind else ""
         return StoppedOnRequest(
-            f"stopped on {self.requested.name} after generation {run.generation_count}, files and "
-            f"checkpoint written; run the same command to resume", 128 + int(self.requested))
+            f"stopped on {self.requested.name} after generation {last}, files and checkpoint "
+            f"written; run the same command to resume{then}", 128 + int(self.requested))
 
 
 def generations(run, advance, before_end=None) -> None:
