@@ -29,6 +29,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xant", "ant.ini", 2, None),
     ("xant", "ant.ini", 1, None),
     ("xant/unpaired", "../ant-unpaired.ini", 3, None),   # each sample its own episodes (xant/README)
+    *[("xant/posteval", "../ant-posteval.ini", seed, None) for seed in (1, 5)],   # stalled (xant/README)
     ("xwalker", "walker.ini", 2, None),
     ("xhumanoid", "humanoid.ini", 1, None),
     ("xhumanoid/unpaired", "../humanoid-unpaired.ini", 2, None),   # (xhumanoid/README)
