@@ -46,14 +46,14 @@ def test_sss_odd_population_is_refused(tmp_path):
 
 
 def test_sss_generation_best_is_the_real_maximum(tmp_path):
-    import types
     from fake_policy import QuadraticPolicy
+    from evorobotpy.config import from_options
     from evorobotpy.runner import Runner
     from evorobotpy.sss import SSS
-    adapt = types.SimpleNamespace(maxmsteps=1.0, samplesize=6, noisestddev=0.1, sameenvcond=0,
-                                  saveeach=60.0)
+    config = from_options("t.ini", environment="Quadratic", algo="SSS", maxmsteps=1.0, samplesize=6,
+                          noisestddev=0.1, sameenvcond=0, saveeach=60.0)
     policy = QuadraticPolicy(3, ntrials=1, nttrials=4)
-    algo = Runner(SSS, policy, types.SimpleNamespace(adapt=adapt, path="t.ini"), seed=3, outdir=str(tmp_path))
+    algo = Runner(SSS, policy, config, seed=3, outdir=str(tmp_path))
     algo.optimizer.population += np.random.default_rng(0).standard_normal(algo.optimizer.population.shape)
     before = algo.optimizer.population.copy()
     algo.generation_count = 0
