@@ -4,7 +4,7 @@ post-evaluations, every one of them (the original's later openaies.py)."""
 import numpy as np
 import pytest
 
-from evorobotpy import api, problems
+from evorobotpy import api, problems, seeding
 from evorobotpy.config import from_options
 from evorobotpy.errors import UsageError
 from evorobotpy.policy import Collect
@@ -27,12 +27,13 @@ def test_a_rollout_collects_all_none_or_a_sample_of_its_episodes():
     assert count == steps > 0          # one count per step of every episode
     policy.rollout(4, 21, collect=Collect.NONE)
     assert policy.collected_stats is None
-    # the usual share: about 1 episode in 100 (seeded, so exactly this many here)
-    picked = 0
+    # the usual share: an episode collects when its seed's draw is below 0.01
+    picked, expected = [], []
     for seed in range(400):
         policy.rollout(1, seed, collect=True)
-        picked += policy.collected_stats is not None
-    assert 1 <= picked <= 12
+        picked.append(policy.collected_stats is not None)
+        expected.append(seeding.generator(seed, seeding.NORMALIZE).random(1)[0] < 0.01)
+    assert picked == expected and 1 <= sum(picked) <= 12
 
 
 class RecordingPolicy:

@@ -135,8 +135,7 @@ class StopRequests:
         last = run.generation_count
         # es.py post-evaluates a generation with the next one's jobs, so the last line
         # printed (and the last row of the files) can be one generation behind
-        behind = getattr(run, "reported", last) < last
-        then = f" (generation {last}'s post-evaluation and line come first)" if behind else ""
+        then = f" (generation {last}'s post-evaluation and line come first)" if run.reported < last else ""
         return StoppedOnRequest(
             f"stopped on {self.requested.name} after generation {last}, files and checkpoint "
             f"written; run the same command to resume{then}", 128 + int(self.requested))
