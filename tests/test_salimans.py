@@ -127,6 +127,9 @@ def test_pairsameenv_zero_gives_each_sample_its_own_episodes(tmp_path):
         algo.run_one_generation()
         headers.append(algo.optimizer.header())
     assert "pairSameEnv" not in headers[0] and "sameEnvCond 0 pairSameEnv 0 nparams" in headers[1]
+    later = Salimans(np.zeros(4), make_config(evalCenter=0, normposteval=1), seed=7).header()
+    assert "sameEnvCond 0 evalCenter 0 normPostEval 1 nparams 4" in later
+    assert "evalCenter" not in headers[0] and "normPostEval" not in headers[0]
     seeds = [s for _, _, s in own.seeds[:7]]
     assert len(set(seeds)) == 7                   # 6 samples + the centroid, all different
     assert seeds[0] == shared.seeds[0][2]         # sample 0 keeps pair 0's episodes

@@ -36,11 +36,13 @@ class Salimans(Optimizer):
 
     def header(self) -> str:
         a = self.config.adapt
-        # the original's line; pairSameEnv (not an option there) only when not the default
-        unpaired = "" if a.pairsameenv else " pairSameEnv 0"
+        # the original's line, plus the options it did not have (or ignored) when not at their default
+        extras = "".join(text for text, changed in ((" pairSameEnv 0", not a.pairsameenv),
+                                                     (" evalCenter 0", not a.evalcenter),
+                                                     (" normPostEval 1", a.normposteval)) if changed)
         return (f"Salimans: seed {self.seed} maxmsteps {a.maxmsteps:g} batchSize {self.pairs} "
                 f"stepsize {a.stepsize:g} noiseStdDev {self.sigma:g} wdecay {a.wdecay} "
-                f"sameEnvCond {a.sameenvcond}{unpaired} nparams {len(self.theta)}")
+                f"sameEnvCond {a.sameenvcond}{extras} nparams {len(self.theta)}")
 
     def ask(self, generation: int) -> Ask:
         """Antithetic pairs around theta; any process can redraw the noise from (seed, t)."""
