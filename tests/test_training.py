@@ -184,3 +184,30 @@ def test_sigterm_stops_a_run_whose_ctrl_c_is_ignored(tmp_path):
     stderr = process.communicate(timeout=60)[1]
     assert process.returncode == 143, stderr
     assert "stopped on SIGTERM" in stderr
+
+
+def test_a_finished_run_given_a_larger_budget_continues_as_one_run_with_it(tmp_path):
+    """Raising maxmsteps resumes a finished run; without normalisation the files are those
+    of a run started with the larger budget (doc/parallel.md says why only then)."""
+    extended, straight = tmp_path / "extended", tmp_path / "straight"
+    for folder, budget in ((extended, 0.02), (straight, 0.05)):
+        folder.mkdir()
+        write_ini(str(folder), CARTPOLE.format(budget=budget))
+        assert run_es(["-f", "test.ini", "-s", "3"], str(folder)).returncode == 0
+    finished = len(np.load(extended / "statS3.npy")) // 6
+    write_ini(str(extended), CARTPOLE.format(budget=0.05))
+    resumed = run_es(["-f", "test.ini", "-s", "3"], str(extended))
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"Resuming seed 3 after generation {finished}" in resumed.stdout
+    assert len(np.load(straight / "statS3.npy")) // 6 > finished
+    for name in ("statS3.npy", "bestgS3.npy", "bestS3.npy", "centroidS3.npy"):
+        assert (extended / name).read_bytes() == (straight / name).read_bytes(), name
+
+    # the same command once more: the run is complete, so a new one starts (and says so)
+    before = {name: (straight / name).read_bytes() for name in ("statS3.npy", "bestgS3.npy")}
+    again = run_es(["-f", "test.ini", "-s", "3"], str(straight))
+    assert again.returncode == 0, again.stderr
+    assert "The run of seed 3 in ./checkpointS3.npz is complete: starting a new one" in again.stdout
+    assert "Resuming" not in again.stdout
+    for name, data in before.items():
+        assert (straight / name).read_bytes() == data, name   # same seed, same files

@@ -322,6 +322,7 @@ class Coevo2:
             return False
         try:
             if int(ckpt["steps"]) >= self.budget or int(ckpt["generation"]) >= self.generations:
+                print(runs.restarting(self.seed, path, "generations or maxmsteps"))
                 return False
             runs.check_origin(ckpt, path, self.name, self.policy.nparams)
             runs.check_options(ckpt, path, self.config)

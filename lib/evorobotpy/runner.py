@@ -10,7 +10,8 @@ Post-evaluation is overlapped: the candidate that generation t queues runs toget
 with the jobs of generation t+1, so that its nttrials episodes do not keep one worker
 busy while the others wait. Generation t's report is made as soon as that result is in,
 before generation t+1's results are folded, so its row holds what it would hold had the
-post-evaluation run at once.
+post-evaluation run at once, but for one thing: a normalising network is post-evaluated
+under generation t+1's normalisation vector (doc/parallel.md).
 """
 import json
 import os
@@ -277,7 +278,8 @@ class Runner:
         if ckpt is None:
             return False
         if int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0:
-            return False   # that run is complete: start a new one
+            print(runs.restarting(self.seed, path))
+            return False
         try:
             runs.check_origin(ckpt, path, self.optimizer.name, self.policy.nparams)
             runs.check_options(ckpt, path, self.config)

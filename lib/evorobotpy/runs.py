@@ -96,6 +96,12 @@ def missing_entry(path: str, err: KeyError) -> UsageError:
     return UsageError(f"the checkpoint {path} lacks {err}; delete it to start afresh")
 
 
+def restarting(seed: int, path: str, budget: str = "maxmsteps") -> str:
+    """The line printed when a complete run's checkpoint is set aside for a new run."""
+    return (f"The run of seed {seed} in {path} is complete: starting a new one over its files "
+            f"(raise {budget} to extend it instead)")
+
+
 def resuming(seed: int, generation: int, path: str) -> str:
     return (f"Resuming seed {seed} after generation {generation} from {path} "
             f"(delete it to start afresh)")
