@@ -209,6 +209,9 @@ def test_resumed_run_gives_the_same_snapshots(run_folder, tmp_path):
     assert "Resuming seed 2 after generation 2" in result.stdout
     assert snapshot_bytes(folder)[f"S{SEED}G4.npy"] == snapshot_bytes(run_folder[0])[f"S{SEED}G4.npy"]
     assert snapshot_bytes(folder)[f"S{SEED}FitG4.npy"] == snapshot_bytes(run_folder[0])[f"S{SEED}FitG4.npy"]
+    again = evolve(folder, generations=4)   # complete now: a new run starts, and says so
+    assert f"The run of seed {SEED} in ./checkpointS{SEED}.npz is complete" in again.stdout
+    assert "Resuming" not in again.stdout
 
 
 def test_another_seed_gives_another_run(run_folder, tmp_path):
