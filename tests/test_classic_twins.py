@@ -1,9 +1,10 @@
-"""The compiled twins of CartPole-v1, Acrobot-v1 and Pendulum-v1 give Gymnasium's numbers
-to the bit.
+"""The compiled twins of CartPole-v1, Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0
+give Gymnasium's numbers to the bit.
 
 Single steps from random states (with the float32 torques whose square NumPy rounds
-differently from a multiplication), whole es.py episodes of shipped and random networks
-with action noise and normalisation, and the cases where no twin may be used.
+differently from a multiplication, and the car's bounds hit exactly), whole es.py episodes
+of shipped and random networks with action noise and normalisation (the car's first step
+computes in float64, the next ones in float32), and the cases where no twin may be used.
 """
 import os
 import re
@@ -33,7 +34,12 @@ def random_start(name, rng):
     if name == "Acrobot-v1":   # beyond the velocity bounds too, so that they clip
         return np.array([rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi),
                          rng.uniform(-14, 14), rng.uniform(-30, 30)])
-    return np.array([rng.uniform(-9, 9), rng.uniform(-10, 10)])
+    if name == "Pendulum-v1":
+        return np.array([rng.uniform(-9, 9), rng.uniform(-10, 10)])
+    # MountainCarContinuous: a state as its steps leave it (float32), on the left wall at
+    # times, and beyond the bounds so that they clip
+    position = -1.2 if rng.random() < 0.2 else rng.uniform(-1.25, 0.65)
+    return np.array([position, rng.uniform(-0.08, 0.08)], np.float32)
 
 
 def random_action(name, rng, i):
@@ -41,12 +47,14 @@ def random_action(name, rng, i):
         return rng.standard_normal(2).astype(np.float32)
     if name == "Acrobot-v1":
         return rng.standard_normal(3).astype(np.float32)
+    if name == "MountainCarContinuous-v0":   # exactly at the bounds at times, as a float32
+        return np.array([rng.choice([-1.0, 1.0]) if i % 4 == 0 else rng.uniform(-1.5, 1.5)], np.float32)
     if i % 2:   # 13 significant bits: u**2 is a tie that powf and u*u may round apart
         return np.array([rng.integers(4096, 8192) / 4096 * rng.choice([-0.5, 1, -1])], np.float32)
     return rng.uniform(-3, 3, 1).astype(np.float32)   # clipped beyond +-2
 
 
-@pytest.mark.parametrize("name", ["CartPole-v1", "Acrobot-v1", "Pendulum-v1"])
+@pytest.mark.parametrize("name", ["CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCarContinuous-v0"])
 def test_a_step_equals_gymnasiums(name):
     env = gym.make(name).unwrapped
     task, ob, ac = registered(name)
@@ -56,7 +64,7 @@ def test_a_step_equals_gymnasiums(name):
         state = random_start(name, rng)
         ac[:] = random_action(name, rng, i)
         env.state = state.copy()
-        discrete = name != "Pendulum-v1"
+        discrete = name in ("CartPole-v1", "Acrobot-v1")
         env.steps_beyond_terminated = None   # CartPole: each step as the first after a reset
         obs, reward, terminated, _, _ = env.step(int(np.argmax(ac)) if discrete else ac)
         task.set_state(state)
@@ -94,7 +102,8 @@ def rollouts(policy, genotype, seeds, collect):
 
 
 @pytest.mark.parametrize("folder, ini", [("xcartpole", "cartpole.ini"), ("xacrobot", "acrobot.ini"),
-                                         ("xpendulum", "pendulum.ini")])
+                                         ("xpendulum", "pendulum.ini"),
+                                         ("xmountaincarcontinuous", "mountaincarcontinuous.ini")])
 @pytest.mark.parametrize("robot", ["shipped", "initial"])
 def test_es_episodes_equal_gymnasiums(folder, ini, robot, tmp_path):
     """Policy.rollout with the twin and with Gymnasium's steps in the Python loop: the same
@@ -110,14 +119,17 @@ def test_es_episodes_equal_gymnasiums(folder, ini, robot, tmp_path):
         assert rollouts(fast, genotype, seeds, collect) == rollouts(slow, genotype, seeds, collect)
 
 
-def test_the_episode_leaves_gymnasiums_state_where_its_steps_would(tmp_path):
-    fast = policy_for("xpendulum", "pendulum.ini", tmp_path, ntrials=1)
-    slow = policy_for("xpendulum", "pendulum.ini", tmp_path, ntrials=1)
+@pytest.mark.parametrize("folder, ini", [("xpendulum", "pendulum.ini"),
+                                         ("xmountaincarcontinuous", "mountaincarcontinuous.ini")])
+def test_the_episode_leaves_gymnasiums_state_where_its_steps_would(folder, ini, tmp_path):
+    fast = policy_for(folder, ini, tmp_path, ntrials=1)
+    slow = policy_for(folder, ini, tmp_path, ntrials=1)
     slow.twin = None
     for p in (fast, slow):
         p.reset(5)
         p.rollout(1, 9, collect=False)
-    assert fast.env.unwrapped.state.tobytes() == slow.env.unwrapped.state.tobytes()
+    fast_state, slow_state = fast.env.unwrapped.state, slow.env.unwrapped.state
+    assert fast_state.dtype == slow_state.dtype and fast_state.tobytes() == slow_state.tobytes()
 
 
 def test_the_time_limit_and_the_ini_cap_an_episode(tmp_path):
@@ -134,7 +146,7 @@ def test_the_time_limit_and_the_ini_cap_an_episode(tmp_path):
     lambda: gym.make("Pendulum-v1", g=9.81),
     lambda: gym.wrappers.ClipAction(gym.make("Pendulum-v1")),
     lambda: gym.make("CartPole-v1", sutton_barto_reward=True),
-    lambda: gym.make("MountainCarContinuous-v0"),
+    lambda: gym.make("MountainCarContinuous-v0", goal_velocity=0.01),
 ])
 def test_no_twin_where_gymnasium_would_compute_other_numbers(make):
     assert classic_twins.twin_for(make()) is None

@@ -1,11 +1,12 @@
-// Compiled twins of three Gymnasium classic-control environments, CartPole-v1,
-// Acrobot-v1 and Pendulum-v1, for es.py's episodes that nothing watches: the network and
+// Compiled twins of four Gymnasium classic-control environments, CartPole-v1,
+// Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0, for es.py's episodes that nothing watches: the network and
 // the physics advance in one C++ loop instead of a Python call per step.
 //
 // A twin must give Gymnasium's numbers to the last bit, so each expression below is
 // evaluated in the order and precision that Gymnasium's NumPy code uses:
 // - float64 throughout, except Pendulum's torque, which NumPy keeps in float32 (the
-//   action buffer's type) wherever it meets a Python constant;
+//   action buffer's type) wherever it meets a Python constant, and MountainCarContinuous,
+//   whose types change from step to step (see numpy_scalar below);
 // - x**2 on a NumPy scalar calls the C library's pow (powf in float32), which does not
 //   always round like x*x; the compiler would turn pow(x, 2) into x*x, so the calls go
 //   through pointers it cannot see through (numpy.square, in CartPole, is x*x);
@@ -30,6 +31,13 @@ inline double sq(double x) { return pow(x, 2.0); }
 inline float sqf(float x) { return powf(x, 2.0f); }
 }  // namespace libm
 
+// What every twin holds besides its state: whether the episode has ended. A twin whose
+// numbers depend on having just been reset says so in its own start_episode().
+struct TwinEnv {
+    bool terminated = false;
+    void start_episode() {}
+};
+
 // numpy.argmax: the first NaN, else the first of the largest
 inline int argmax(const float* out, int n) {
     int best = 0;
@@ -43,7 +51,7 @@ inline int argmax(const float* out, int n) {
 // CartPole-v1: push the cart left or right (the larger of the two outputs, the first on
 // a tie) with 10 N; Euler steps of 0.02 s; +1 a step until the pole leans beyond 12
 // degrees or the cart leaves [-2.4, 2.4].
-struct CartPole {
+struct CartPole : TwinEnv {
     static constexpr int ninputs = 4, noutputs = 2;
     static constexpr double gravity = 9.8, masscart = 1.0, masspole = 0.1;
     static constexpr double total_mass = masspole + masscart;
@@ -53,7 +61,6 @@ struct CartPole {
     static constexpr double theta_threshold = 12 * 2 * M_PI / 360, x_threshold = 2.4;
 
     double s[4] = {0, 0, 0, 0};   // x, x_dot, theta, theta_dot
-    bool terminated = false;
 
     void write_obs(float* obs) const {
         for (int j = 0; j < 4; ++j) obs[j] = static_cast<float>(s[j]);
@@ -81,14 +88,13 @@ struct CartPole {
 // Acrobot-v1: two links, torque -1, 0 or +1 at the middle joint (the largest of the three
 // outputs, the first one on a tie), RK4 over 0.2 s, -1 per step until the tip rises
 // above the base by one link length.
-struct Acrobot {
+struct Acrobot : TwinEnv {
     static constexpr int ninputs = 6, noutputs = 3;
     static constexpr double pi = M_PI;
     static constexpr double max_vel1 = 4 * pi, max_vel2 = 9 * pi;
     static constexpr double dt = 0.2;
 
     double s[4] = {0, 0, 0, 0};   // theta1, theta2, dtheta1, dtheta2
-    bool terminated = false;
 
     // d/dt of (theta1, theta2, dtheta1, dtheta2) under torque a (Sutton and Barto's book
     // equations; unit masses and lengths, centres of mass at 0.5, inertia 1, g 9.8)
@@ -159,7 +165,7 @@ struct Acrobot {
 // Pendulum-v1: swing a pendulum up with a torque clipped to [-2, 2]; each step costs
 // angle^2 + 0.1 speed^2 + 0.001 torque^2 (the angle from upright in [-pi, pi)), g 10,
 // unit mass and length, speed clipped to [-8, 8], 0.05 s per step, never terminates.
-struct Pendulum {
+struct Pendulum : TwinEnv {
     static constexpr int ninputs = 3, noutputs = 1;
     static constexpr double pi = M_PI;
     static constexpr double dt = 0.05;
@@ -167,7 +173,6 @@ struct Pendulum {
     static constexpr double max_speed = 8;
 
     double s[2] = {0, 0};   // theta, dtheta
-    bool terminated = false;
 
     // NumPy's % on floats: the sign of the divisor
     static double remainder(double a, double b) {
@@ -203,6 +208,93 @@ struct Pendulum {
         s[1] = newthdot;
         write_obs(obs);
         return -costs;
+    }
+};
+
+// Python and NumPy scalars as NumPy 2 combines them: an operation with a numpy.float64
+// is done in float64; one between a numpy.float32 and a Python float (or int) is done in
+// float32, the Python number rounded to float32 first; two Python floats give a Python
+// float. Comparisons follow the same rule. Gymnasium's MountainCarContinuous computes
+// with such a mix, and which types meet depends on the step, so the twin carries each
+// value with its type.
+namespace numpy_scalar {
+enum class Kind { python, f32, f64 };
+struct Scalar {
+    double v;   // a float32 value is held exactly
+    Kind kind;
+};
+inline Scalar py(double v) { return {v, Kind::python}; }
+inline Kind promote(Kind a, Kind b) {
+    if (a == Kind::f64 || b == Kind::f64) return Kind::f64;
+    if (a == Kind::f32 || b == Kind::f32) return Kind::f32;
+    return Kind::python;
+}
+template <class Op>
+Scalar apply(Scalar a, Scalar b, Op op) {
+    const Kind kind = promote(a.kind, b.kind);
+    if (kind == Kind::f32) return {op(static_cast<float>(a.v), static_cast<float>(b.v)), kind};
+    return {op(a.v, b.v), kind};
+}
+template <class Compare>
+bool compare(Scalar a, Scalar b, Compare cmp) {
+    if (promote(a.kind, b.kind) == Kind::f32) return cmp(static_cast<float>(a.v), static_cast<float>(b.v));
+    return cmp(a.v, b.v);
+}
+inline Scalar add(Scalar a, Scalar b) { return apply(a, b, [](auto x, auto y) { return x + y; }); }
+inline Scalar sub(Scalar a, Scalar b) { return apply(a, b, [](auto x, auto y) { return x - y; }); }
+inline Scalar mul(Scalar a, Scalar b) { return apply(a, b, [](auto x, auto y) { return x * y; }); }
+inline bool gt(Scalar a, Scalar b) { return compare(a, b, [](auto x, auto y) { return x > y; }); }
+inline bool lt(Scalar a, Scalar b) { return compare(a, b, [](auto x, auto y) { return x < y; }); }
+inline bool ge(Scalar a, Scalar b) { return compare(a, b, [](auto x, auto y) { return x >= y; }); }
+inline bool eq(Scalar a, Scalar b) { return compare(a, b, [](auto x, auto y) { return x == y; }); }
+}  // namespace numpy_scalar
+
+// MountainCarContinuous-v0: a car in a valley pushes with a force in [-1, 1] (x 0.0015
+// against gravity's 0.0025 cos(3 x)); speed within [-0.07, 0.07], position within
+// [-1.2, 0.6] (stopped at the left wall); done on reaching x 0.45; each step costs
+// 0.1 a^2 of the unclipped action, and reaching the flag gives 100.
+// The state Gymnasium's reset draws is a float64 array, the one its steps leave is
+// float32: the first step of an episode computes in other types than the next ones.
+struct MountainCarContinuous : TwinEnv {
+    static constexpr int ninputs = 2, noutputs = 1;
+    static constexpr double min_action = -1.0, max_action = 1.0;
+    static constexpr double min_position = -1.2, max_position = 0.6, max_speed = 0.07;
+    static constexpr double goal_position = 0.45, goal_velocity = 0, power = 0.0015;
+
+    double s[2] = {0, 0};   // position, velocity
+    bool from_reset = false;   // s is what reset drew (float64), not what a step left (float32)
+
+    void start_episode() { from_reset = true; }
+
+    double step(const float* act, float* obs) {
+        using namespace numpy_scalar;
+        const Kind held = from_reset ? Kind::f64 : Kind::f32;
+        Scalar position{s[0], held}, velocity{s[1], held};
+        const Scalar action{act[0], Kind::f32};
+        Scalar force = action;   // Python's min(max(action, -1.0), 1.0)
+        if (gt(py(min_action), force)) force = py(min_action);
+        if (lt(py(max_action), force)) force = py(max_action);
+
+        const Scalar gravity = mul(py(0.0025), py(std::cos(mul(py(3), position).v)));
+        velocity = add(velocity, sub(mul(force, py(power)), gravity));
+        if (gt(velocity, py(max_speed))) velocity = py(max_speed);
+        if (lt(velocity, py(-max_speed))) velocity = py(-max_speed);
+        position = add(position, velocity);
+        if (gt(position, py(max_position))) position = py(max_position);
+        if (lt(position, py(min_position))) position = py(min_position);
+        if (eq(position, py(min_position)) && lt(velocity, py(0))) velocity = py(0);
+
+        terminated = ge(position, py(goal_position)) && ge(velocity, py(goal_velocity));
+        const double reward = (terminated ? 100.0 : 0.0) - libm::sq(act[0]) * 0.1;
+        // the new state is float32 (Gymnasium's array); GCC 12's SLP vectorizer drops the
+        // rounding if the doubles are rounded where they are stored, so round them first
+        const float next[2] = {static_cast<float>(position.v), static_cast<float>(velocity.v)};
+        for (int j = 0; j < 2; ++j) {
+            s[j] = next[j];
+            obs[j] = next[j];
+        }
+        from_reset = false;
+        return reward;
     }
 };
 
@@ -242,6 +334,7 @@ struct ClassicTwin final : ClassicTask {
         return reward;
     }
     void reset() {
+        env.start_episode();
         for (int j = 0; j < state_size; ++j) env.s[j] = start_state[j];
         for (int j = 0; j < Env::ninputs; ++j) buf.obs[j] = start_obs[j];
         env.terminated = false;
@@ -259,6 +352,7 @@ inline ClassicTask* make_classic_twin(const std::string& name) {
     if (name == "CartPole-v1") return new ClassicTwin<CartPole>();
     if (name == "Acrobot-v1") return new ClassicTwin<Acrobot>();
     if (name == "Pendulum-v1") return new ClassicTwin<Pendulum>();
+    if (name == "MountainCarContinuous-v0") return new ClassicTwin<MountainCarContinuous>();
     return nullptr;
 }
 

@@ -1,5 +1,5 @@
-# ClassicTwinTask, the compiled twins of Gymnasium's CartPole-v1, Acrobot-v1 and
-# Pendulum-v1 (evocore.pyx includes this file; see classic_control.h).
+# ClassicTwinTask, the compiled twins of Gymnasium's CartPole-v1, Acrobot-v1,
+# Pendulum-v1 and MountainCarContinuous-v0 (evocore.pyx includes this file; see classic_control.h).
 # evorobotpy.classic_twins decides when a Gymnasium environment may be run by its twin.
 from libcpp.string cimport string
 
@@ -16,7 +16,7 @@ cdef extern from "classic_control.h" namespace "evo":
         EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) except + nogil
     ClassicTask* make_classic_twin(const string& name)
 
-CLASSIC_TWINS = ("CartPole-v1", "Acrobot-v1", "Pendulum-v1")
+CLASSIC_TWINS = ("CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCarContinuous-v0")
 
 
 cdef class ClassicTwinTask(_ErProblemBase):

@@ -1,7 +1,7 @@
 """When a Gymnasium environment may run its episodes in compiled code.
 
-Gymnasium's CartPole-v1, Acrobot-v1 and Pendulum-v1 spend most of an es.py run in
-NumPy calls on four or two numbers. evocore's ClassicTwinTask computes the same steps
+Gymnasium's CartPole-v1, Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0 spend
+most of an es.py run in NumPy calls on a few numbers. evocore's ClassicTwinTask computes the same steps
 in C++, with the same operations in the same order, so a whole episode (network and
 physics) is one call and gives Gymnasium's numbers to the last bit
 (tests/test_classic_twins.py). A twin is used only for an environment exactly as
@@ -27,8 +27,14 @@ DEFAULTS = {   # the environment class's name: the constants the twin has compil
                    "book_or_nips": "book"},
     "PendulumEnv": {"dt": 0.05, "g": 10.0, "m": 1.0, "l": 1.0, "max_speed": 8,
                     "max_torque": 2.0},
+    "Continuous_MountainCarEnv": {"min_action": -1.0, "max_action": 1.0, "min_position": -1.2,
+                                  "max_position": 0.6, "max_speed": 0.07, "goal_position": 0.45,
+                                  "goal_velocity": 0, "power": 0.0015},
 }
-TWIN_NAMES = {"CartPoleEnv": "CartPole-v1", "AcrobotEnv": "Acrobot-v1", "PendulumEnv": "Pendulum-v1"}
+TWIN_NAMES = {"CartPoleEnv": "CartPole-v1", "AcrobotEnv": "Acrobot-v1", "PendulumEnv": "Pendulum-v1",
+              "Continuous_MountainCarEnv": "MountainCarContinuous-v0"}
+# The type of the state that Gymnasium's step leaves, where it is not float64.
+STEPPED_STATE_DTYPE = {"Continuous_MountainCarEnv": np.float32}
 NEUTRAL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
 
 
@@ -55,7 +61,8 @@ class ClassicTwin:
             maxsteps = min(maxsteps, self.time_limit)
         core = self.env.unwrapped
         total, steps, state = self.task.run_episode(self.net, core.state, first_obs, maxsteps)
-        core.state = state   # where Gymnasium's own steps would have left it
+        if steps > 0:   # where Gymnasium's own steps would have left it
+            core.state = state.astype(STEPPED_STATE_DTYPE.get(type(core).__name__, np.float64))
         return total, steps
 
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Steps per second of es.py's CartPole-v1, Acrobot-v1 and Pendulum-v1 episodes, in the
-compiled twin and in Gymnasium's own steps, side by side in one run (the same numbers
-either way).
+"""Steps per second of es.py's CartPole-v1, Acrobot-v1, Pendulum-v1 and
+MountainCarContinuous-v0 episodes, in the compiled twin and in Gymnasium's own steps,
+side by side in one run (the same numbers either way).
 
-The shipped seed-1 robots of xcartpole, xacrobot and xpendulum, 20 episodes of es.py's
+The shipped seed-1 robots of xcartpole, xacrobot, xpendulum and xmountaincarcontinuous,
+20 episodes of es.py's
 rollout (action noise and normalisation as in the folder's .ini), three rounds
 interleaved.
 
@@ -20,7 +21,8 @@ import numpy as np  # noqa: E402
 from evorobotpy import config, problems  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-EXPERIMENTS = [("xcartpole", "cartpole.ini"), ("xacrobot", "acrobot.ini"), ("xpendulum", "pendulum.ini")]
+EXPERIMENTS = [("xcartpole", "cartpole.ini"), ("xacrobot", "acrobot.ini"), ("xpendulum", "pendulum.ini"),
+               ("xmountaincarcontinuous", "mountaincarcontinuous.ini")]
 
 
 def steps_per_second(policy, rounds_of=20):
@@ -30,7 +32,7 @@ def steps_per_second(policy, rounds_of=20):
 
 
 def main():
-    print(f"{'experiment':<12} {'twin steps/s':>14} {'Gymnasium steps/s':>18} {'ratio':>7}  same fitness")
+    print(f"{'experiment':<22} {'twin steps/s':>14} {'Gymnasium steps/s':>18} {'ratio':>7}  same fitness")
     for folder, ini in EXPERIMENTS:
         policies = {}
         for kind in ("twin", "gym"):
@@ -46,7 +48,7 @@ def main():
                 rate, fitness[kind] = steps_per_second(policy)
                 rates[kind].append(rate)
         twin, gym = max(rates["twin"]), max(rates["gym"])
-        print(f"{folder:<12} {twin:>14,.0f} {gym:>18,.0f} {twin / gym:>6.1f}x  "
+        print(f"{folder:<22} {twin:>14,.0f} {gym:>18,.0f} {twin / gym:>6.1f}x  "
               f"{fitness['twin'] == fitness['gym']}")
 
 
