@@ -1,6 +1,7 @@
 // Compiled twins of four Gymnasium classic-control environments, CartPole-v1,
-// Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0, for es.py's episodes that nothing watches: the network and
-// the physics advance in one C++ loop instead of a Python call per step.
+// Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0, for es.py's episodes that
+// nothing watches: the network and the physics advance in one C++ loop instead of a
+// Python call per step.
 //
 // A twin must give Gymnasium's numbers to the last bit, so each expression below is
 // evaluated in the order and precision that Gymnasium's NumPy code uses:

@@ -1,5 +1,6 @@
 # ClassicTwinTask, the compiled twins of Gymnasium's CartPole-v1, Acrobot-v1,
-# Pendulum-v1 and MountainCarContinuous-v0 (evocore.pyx includes this file; see classic_control.h).
+# Pendulum-v1 and MountainCarContinuous-v0 (evocore.pyx includes this file; see
+# classic_control.h).
 # evorobotpy.classic_twins decides when a Gymnasium environment may be run by its twin.
 from libcpp.string cimport string
 

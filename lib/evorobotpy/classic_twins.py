@@ -1,9 +1,9 @@
 """When a Gymnasium environment may run its episodes in compiled code.
 
 Gymnasium's CartPole-v1, Acrobot-v1, Pendulum-v1 and MountainCarContinuous-v0 spend
-most of an es.py run in NumPy calls on a few numbers. evocore's ClassicTwinTask computes the same steps
-in C++, with the same operations in the same order, so a whole episode (network and
-physics) is one call and gives Gymnasium's numbers to the last bit
+most of an es.py run in NumPy calls on a few numbers. evocore's ClassicTwinTask computes
+the same steps in C++, with the same operations in the same order, so a whole episode
+(network and physics) is one call and gives Gymnasium's numbers to the last bit
 (tests/test_classic_twins.py). A twin is used only for an environment exactly as
 gym.make builds it by default: the same class, its default constants (checked again
 before every episode, in case a script changed one), no rendering, and no wrapper but
