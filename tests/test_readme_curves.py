@@ -1,0 +1,108 @@
+"""The learning-curve figures in the experiment folders' READMEs are the runs' own.
+
+Two kinds of table are checked against the statS<seed>.npy files they describe:
+* milestone tables, introduced by "`python3 ../bin/plotstat.py --passed LEVELS FILE`
+  prints this toolkit's column": that column must give, for each level, the steps at
+  which the file's post-evaluated best first reached it (to the digits printed), or
+  "not yet" where it never did;
+* the humanoid's tables of "best / mean / centroid" at given step counts, whose cells
+  come from the first stat row at or after each count (rounded to one decimal).
+"""
+import glob
+import os
+import re
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from evorobotpy.plotstat import first_passed, load_stats
+
+COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
+                     r"prints this toolkit's column")
+UNITS = {"M": 1e6, "B": 1e9}
+
+
+def table_after(lines, start, header_prefix):
+    """The cells of the rows of the first table at or after `start` whose header starts
+    with `header_prefix`."""
+    i = start
+    while not lines[i].startswith(header_prefix):
+        i += 1
+    rows = []
+    for line in lines[i + 2:]:   # past the header and the |---| line
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip().strip("|").split("|")])
+    return rows
+
+
+def _milestone_tables():
+    for readme in sorted(glob.glob(os.path.join(ROOT, "x*", "README.md"))):
+        lines = open(readme).read().splitlines()
+        for i, line in enumerate(lines):
+            match = COMMAND.search(line)
+            if match:
+                folder = os.path.relpath(os.path.dirname(readme), ROOT)
+                yield pytest.param(readme, match.group(1), match.group(2), table_after(lines, i, "| level"),
+                                   id=f"{folder}/{match.group(2)}")
+
+
+def milestone_tables() -> list:
+    return list(_milestone_tables())
+
+
+def steps_in(cell: str):
+    """(steps, half of the last printed digit's value) of a cell such as "2.42 M"."""
+    number, unit = cell.split()
+    decimals = len(number.partition(".")[2])
+    return float(number) * UNITS[unit], 0.5 * 10.0 ** -decimals * UNITS[unit]
+
+
+def test_every_experiment_with_a_curve_table_is_checked():
+    checked = {os.path.basename(os.path.dirname(p.values[0])) for p in milestone_tables()}
+    assert {"xhopper", "xhalfcheetah", "xant", "xwalker", "xhumanoid", "xdpole"} <= checked
+
+
+@pytest.mark.parametrize("readme, levels, stat_file, rows", milestone_tables())
+def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, rows):
+    levels = [float(level) for level in levels.split(",")]
+    stats = load_stats(os.path.join(os.path.dirname(readme), stat_file))
+    passed = dict(zip(levels, first_passed(stats, levels)))
+    assert rows and all(float(row[0]) in passed for row in rows), "every level of the table is in the command"
+    for row in rows:
+        level, cell = float(row[0]), row[1]
+        steps = passed[level]
+        if steps is None:
+            assert cell.startswith("not yet"), (level, cell)
+        else:
+            shown, tolerance = steps_in(cell)
+            assert abs(shown - steps) <= tolerance * 1.0001, (level, cell, steps)
+
+
+HUMANOID = os.path.join(ROOT, "xhumanoid")
+HUMANOID_STATS = {1: "statS1.npy", 2: "unpaired/statS2.npy", 3: "unpaired/statS3.npy", 4: "unpaired/statS4.npy"}
+# header prefix -> per column after the first: (seed, how many of best / mean / centroid)
+HUMANOID_TABLES = {
+    "| steps | seed 1, shared episodes | seed 2, unpaired |": [(1, 3), (2, 3)],
+    "| steps | seed 3: post-evaluated best": [(3, 3), (2, 3)],
+    "| steps | seed 4: post-evaluated best": [(4, 3), (2, 2), (3, 2)],
+}
+
+
+@pytest.mark.parametrize("header", sorted(HUMANOID_TABLES))
+def test_humanoid_step_tables_are_the_stat_rows(header):
+    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    rows = table_after(lines, 0, header)
+    assert len(rows) >= 5
+    stats = {seed: np.load(os.path.join(HUMANOID, path)).reshape(-1, 6) for seed, path in HUMANOID_STATS.items()}
+    for row in rows:
+        steps = float(row[0].removesuffix(" M")) * 1e6
+        for (seed, count), cell in zip(HUMANOID_TABLES[header], row[1:], strict=True):
+            s = stats[seed]
+            i = np.searchsorted(s[:, 0], steps)
+            if cell.startswith("(stopped at"):
+                assert i == len(s), (seed, row[0], "the run has a row there")
+                continue
+            best, mean, centroid = s[i, 2], s[i, 3], s[i, 4]
+            assert cell == " / ".join(f"{v:.1f}" for v in (best, mean, centroid)[:count]), (seed, row[0], cell)
