@@ -26,9 +26,8 @@ UNITS = {"M": 1e6, "B": 1e9}
 def table_after(lines, start, header_prefix):
     """The cells of the rows of the first table at or after `start` whose header starts
     with `header_prefix`."""
-    i = start
-    while not lines[i].startswith(header_prefix):
-        i += 1
+    i = next((k for k in range(start, len(lines)) if lines[k].startswith(header_prefix)), None)
+    assert i is not None, f"no table headed {header_prefix!r}"
     rows = []
     for line in lines[i + 2:]:   # past the header and the |---| line
         if not line.startswith("|"):
@@ -37,19 +36,17 @@ def table_after(lines, start, header_prefix):
     return rows
 
 
-def _milestone_tables():
+def milestone_tables() -> list:
+    tables = []
     for readme in sorted(glob.glob(os.path.join(ROOT, "x*", "README.md"))):
         lines = open(readme).read().splitlines()
         for i, line in enumerate(lines):
             match = COMMAND.search(line)
             if match:
                 folder = os.path.relpath(os.path.dirname(readme), ROOT)
-                yield pytest.param(readme, match.group(1), match.group(2), table_after(lines, i, "| level"),
-                                   id=f"{folder}/{match.group(2)}")
-
-
-def milestone_tables() -> list:
-    return list(_milestone_tables())
+                tables.append(pytest.param(readme, match.group(1), match.group(2), table_after(lines, i, "| level"),
+                                           id=f"{folder}/{match.group(2)}"))
+    return tables
 
 
 def steps_in(cell: str):
