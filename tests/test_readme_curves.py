@@ -92,7 +92,7 @@ def test_humanoid_step_tables_are_the_stat_rows(header):
     lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
     rows = table_after(lines, 0, header)
     assert len(rows) >= 5
-    stats = {seed: np.load(os.path.join(HUMANOID, path)).reshape(-1, 6) for seed, path in HUMANOID_STATS.items()}
+    stats = {seed: load_stats(os.path.join(HUMANOID, path)) for seed, path in HUMANOID_STATS.items()}
     for row in rows:
         steps = float(row[0].removesuffix(" M")) * 1e6
         for (seed, count), cell in zip(HUMANOID_TABLES[header], row[1:], strict=True):
