@@ -56,3 +56,19 @@ def test_plotstat_passed_prints_the_steps_at_which_bestgfit_first_reached_each_l
     assert not list(tmp_path.glob("*.png"))
     bad = run_script("plotstat.py", ["--passed", "5x0"], str(tmp_path))
     assert bad.returncode == 2 and "separated by commas" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_plotstat_at_prints_the_first_generation_that_ended_at_or_after_each_step_count(tmp_path):
+    write_stats(tmp_path, 3, [[0.9e6, 9, 10, 5, 7, 0], [2e6, 9, 20.24, 6.5, 8.04, 0], [3.1e6, 9, 30, 7, 9, 0]])
+    result = run_script("plotstat.py", ["--at", "1,2,3,4"], str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    title, header, *rows = result.stdout.splitlines()
+    assert title.startswith("statS3.npy") and header.split() == ["M", "steps", "steps", "bestgfit", "mean", "centroid"]
+    assert [row.split() for row in rows] == [
+        ["1", "2,000,000", "20.2", "6.5", "8.0"],   # 0.9 M is before 1 M: the next row counts
+        ["2", "2,000,000", "20.2", "6.5", "8.0"],   # exactly at 2 M
+        ["3", "3,100,000", "30.0", "7.0", "9.0"],
+        ["4", "(stopped", "at", "3.10", "M)"]]
+    assert not list(tmp_path.glob("*.png"))
+    bad = run_script("plotstat.py", ["--at", "1,,2"], str(tmp_path))
+    assert bad.returncode == 2 and "--at wants numbers" in bad.stderr and "Traceback" not in bad.stderr

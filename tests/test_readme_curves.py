@@ -12,11 +12,10 @@ import glob
 import os
 import re
 
-import numpy as np
 import pytest
 
 from conftest import ROOT
-from evorobotpy.plotstat import first_passed, load_stats
+from evorobotpy.plotstat import first_passed, load_stats, rows_at
 
 COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
                      r"prints this toolkit's column")
@@ -97,9 +96,9 @@ def test_humanoid_step_tables_are_the_stat_rows(header):
         steps = float(row[0].removesuffix(" M")) * 1e6
         for (seed, count), cell in zip(HUMANOID_TABLES[header], row[1:], strict=True):
             s = stats[seed]
-            i = np.searchsorted(s[:, 0], steps)
+            [i] = rows_at(s, [steps])
             if cell.startswith("(stopped at"):
-                assert i == len(s), (seed, row[0], "the run has a row there")
+                assert i is None, (seed, row[0], "the run has a row there")
                 continue
             best, mean, centroid = s[i, 2], s[i, 3], s[i, 4]
             assert cell == " / ".join(f"{v:.1f}" for v in (best, mean, centroid)[:count]), (seed, row[0], cell)

@@ -6,6 +6,11 @@
     python3 ../bin/plotstat.py --passed 500,1000 [statS11.npy ...]
                                                no plot: the steps at which each run's
                                                post-evaluated fitness first reached each level
+    python3 ../bin/plotstat.py --at 1,10,50 [statS11.npy ...]
+                                               no plot: each run's post-evaluated fitness,
+                                               population mean and centroid fitness at
+                                               (the first generation that ended at or
+                                               after) 1, 10 and 50 million steps
 
 The x axis is the number of environment steps. Without a display the plot is saved as
 a PNG next to the data.
@@ -41,11 +46,15 @@ def stat_files(argv):
     return paths
 
 
-def parse_levels(text):
+def parse_numbers(text, flag, example):
     try:
-        return [float(level) for level in text.split(",")]
+        return [float(number) for number in text.split(",")]
     except ValueError:
-        raise ValueError(f"--passed wants fitness levels separated by commas, like 500,1000, not {text!r}")
+        raise ValueError(f"{flag} wants numbers separated by commas, like {example}, not {text!r}")
+
+
+def parse_levels(text):
+    return parse_numbers(text, "--passed", "500,1000")
 
 
 def first_passed(stats, levels):
@@ -56,6 +65,26 @@ def first_passed(stats, levels):
         rows = np.flatnonzero(stats[:, 2] >= level)
         steps.append(stats[rows[0], 0] if len(rows) else None)
     return steps
+
+
+def rows_at(stats, steps):
+    """For each step count, the index of the first row (generation) that ended at or after
+    it, or None if the run stopped before: where a curve stood at a given budget."""
+    rows = np.searchsorted(stats[:, 0], steps)
+    return [int(i) if i < len(stats) else None for i in rows]
+
+
+def print_at(millions, paths):
+    for path in paths:
+        stats = load_stats(path)
+        print(f"{path}: the first generation that ended at or after each step count")
+        print(f"{'M steps':>10}{'steps':>14}{'bestgfit':>12}{'mean':>12}{'centroid':>12}")
+        for m, i in zip(millions, rows_at(stats, [m * 1e6 for m in millions])):
+            if i is None:
+                print(f"{m:>10g}{'(stopped at ' + format(stats[-1, 0] / 1e6, '.2f') + ' M)':>26}")
+            else:
+                steps, _, bestg, mean, centroid = stats[i, :5]
+                print(f"{m:>10g}{steps:>14,.0f}{bestg:>12.1f}{mean:>12.1f}{centroid:>12.1f}")
 
 
 def print_passed(levels, paths):
@@ -73,6 +102,12 @@ def main(argv):
             print(__doc__)
             return 2
         print_passed(parse_levels(argv[1]), stat_files(argv[2:]))
+        return 0
+    if argv[:1] == ["--at"]:
+        if len(argv) < 2:
+            print(__doc__)
+            return 2
+        print_at(parse_numbers(argv[1], "--at", "1,10,50 (millions of steps)"), stat_files(argv[2:]))
         return 0
     plt = pyplot()
     if len(argv) == 0:
