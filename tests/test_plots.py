@@ -70,5 +70,8 @@ def test_plotstat_at_prints_the_first_generation_that_ended_at_or_after_each_ste
         ["3", "3,100,000", "30.0", "7.0", "9.0"],
         ["4", "(stopped", "at", "3.10", "M)"]]
     assert not list(tmp_path.glob("*.png"))
+    write_stats(tmp_path, 4, [])
+    empty = run_script("plotstat.py", ["--at", "1", "statS4.npy"], str(tmp_path))
+    assert empty.returncode == 0 and empty.stdout.splitlines()[-1].split() == ["1", "(no", "generation)"]
     bad = run_script("plotstat.py", ["--at", "1,,2"], str(tmp_path))
     assert bad.returncode == 2 and "--at wants numbers" in bad.stderr and "Traceback" not in bad.stderr

@@ -79,9 +79,10 @@ def print_at(millions, paths):
         stats = load_stats(path)
         print(f"{path}: the first generation that ended at or after each step count")
         print(f"{'M steps':>10}{'steps':>14}{'bestgfit':>12}{'mean':>12}{'centroid':>12}")
+        stopped = f"(stopped at {stats[-1, 0] / 1e6:.2f} M)" if len(stats) else "(no generation)"
         for m, i in zip(millions, rows_at(stats, [m * 1e6 for m in millions])):
             if i is None:
-                print(f"{m:>10g}{'(stopped at ' + format(stats[-1, 0] / 1e6, '.2f') + ' M)':>26}")
+                print(f"{m:>10g}{stopped:>26}")
             else:
                 steps, _, bestg, mean, centroid = stats[i, :5]
                 print(f"{m:>10g}{steps:>14,.0f}{bestg:>12.1f}{mean:>12.1f}{centroid:>12.1f}")
