@@ -53,10 +53,6 @@ def parse_numbers(text, flag, example):
         raise ValueError(f"{flag} wants numbers separated by commas, like {example}, not {text!r}")
 
 
-def parse_levels(text):
-    return parse_numbers(text, "--passed", "500,1000")
-
-
 def first_passed(stats, levels):
     """For each level, the steps at which bestgfit first reached it (None if it never did):
     how the curves of different runs and toolkits are set side by side."""
@@ -97,18 +93,17 @@ def print_passed(levels, paths):
         print(f"{path:<{width}}" + "".join(f"{cell:>12}" for cell in cells))
 
 
+# the flags that take a list of numbers and print a table instead of plotting
+TABLES = {"--passed": (print_passed, "500,1000"), "--at": (print_at, "1,10,50 (millions of steps)")}
+
+
 def main(argv):
-    if argv[:1] == ["--passed"]:
+    if argv[:1] and argv[0] in TABLES:
         if len(argv) < 2:
             print(__doc__)
             return 2
-        print_passed(parse_levels(argv[1]), stat_files(argv[2:]))
-        return 0
-    if argv[:1] == ["--at"]:
-        if len(argv) < 2:
-            print(__doc__)
-            return 2
-        print_at(parse_numbers(argv[1], "--at", "1,10,50 (millions of steps)"), stat_files(argv[2:]))
+        print_table, example = TABLES[argv[0]]
+        print_table(parse_numbers(argv[1], argv[0], example), stat_files(argv[2:]))
         return 0
     plt = pyplot()
     if len(argv) == 0:
