@@ -82,3 +82,10 @@ def test_description_names_the_architecture():
     assert d.startswith("Network 8->10->2 LSTM") and "with bias" in d and "output:tanh" in d
     n, _ = make_net(ninputs=4, nhiddens=7, noutputs=2, nlayers=2, bias=0)
     assert n.description().startswith("Network 4->4->3->2 feed-forward without bias")
+
+
+def test_description_of_a_network_without_hidden_units_names_no_hidden_layer():
+    n, _ = make_net(ninputs=44, nhiddens=0, noutputs=17, outType=3)
+    d = n.description()
+    assert d.startswith("Network 44->17 feed-forward with bias output:linear"), d
+    assert "hidden" not in d

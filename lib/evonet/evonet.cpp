@@ -450,14 +450,14 @@ std::string Evonet::description() const {
     d << "Network " << nin_ << "->";
     if (layers_.size() > 1)
         for (int m : layers_) d << m << "->";
-    else
+    else if (nhid_ > 0)
         d << nhid_ << "->";
     d << nout_;
     static const char* archNames[] = {"feed-forward", "recurrent", "fully recurrent", "LSTM recurrent"};
     d << " " << archNames[static_cast<int>(arch_)];
     if (nnets_ > 1) d << " x" << nnets_ << (hetero_ ? " heterogeneous" : " homogeneous");
     d << (bias_ ? " with bias" : " without bias");
-    if (arch_ != Arch::Lstm) d << " hidden:" << activationName(actHid_);
+    if (arch_ != Arch::Lstm && nhid_ > 0) d << " hidden:" << activationName(actHid_);
     d << " output:" << activationName(actOut_);
     static const char* initNames[] = {"xavier", "normc", "uniform"};
     d << " init:" << initNames[wInit_];
