@@ -77,12 +77,14 @@ def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, row
 
 
 HUMANOID = os.path.join(ROOT, "xhumanoid")
-HUMANOID_STATS = {1: "statS1.npy", 2: "unpaired/statS2.npy", 3: "unpaired/statS3.npy", 4: "unpaired/statS4.npy"}
+HUMANOID_STATS = {1: "statS1.npy", 2: "unpaired/statS2.npy", 3: "unpaired/statS3.npy", 4: "unpaired/statS4.npy",
+                  5: "unpaired/statS5.npy", "linear 1": "linear/statS1.npy"}
 # header prefix -> per column after the first: (seed, how many of best / mean / centroid)
 HUMANOID_TABLES = {
     "| steps | seed 1, shared episodes | seed 2, unpaired |": [(1, 3), (2, 3)],
     "| steps | seed 3: post-evaluated best": [(3, 3), (2, 3)],
     "| steps | seed 4: post-evaluated best": [(4, 3), (2, 2), (3, 2)],
+    "| steps | seed 5: post-evaluated best": [(5, 3), ("linear 1", 3), (2, 2), (3, 2), (4, 2)],
 }
 
 

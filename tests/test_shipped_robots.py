@@ -32,7 +32,8 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     *[("xant/posteval", "../ant-posteval.ini", seed, None) for seed in (1, 5)],   # stalled (xant/README)
     ("xwalker", "walker.ini", 2, None),
     ("xhumanoid", "humanoid.ini", 1, None),
-    *[("xhumanoid/unpaired", "../humanoid-unpaired.ini", seed, None) for seed in (2, 3, 4)],   # (xhumanoid/README)
+    *[("xhumanoid/unpaired", "../humanoid-unpaired.ini", seed, None) for seed in (2, 3, 4, 5)],   # (xhumanoid/README)
+    ("xhumanoid/linear", "../humanoid-linear.ini", 1, None),   # no hidden layer (xhumanoid/README)
 ]
 
 
