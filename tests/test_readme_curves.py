@@ -7,11 +7,15 @@ Two kinds of table are checked against the statS<seed>.npy files they describe:
   "not yet" where it never did;
 * the humanoid's tables of "best / mean / centroid" at given step counts, whose cells
   come from the first stat row at or after each count (rounded to one decimal).
+The humanoid's table of parameter sizes is checked against the centroid files it names.
 """
+import configparser
 import glob
+import math
 import os
 import re
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -104,3 +108,42 @@ def test_humanoid_step_tables_are_the_stat_rows(header):
                 continue
             best, mean, centroid = s[i, 2], s[i, 3], s[i, 4]
             assert cell == " / ".join(f"{v:.1f}" for v in (best, mean, centroid)[:count]), (seed, row[0], cell)
+
+
+WEIGHT_SIZE_TABLE = "| centroid file | run | pairs | generations | worked out | measured |"
+OBSERVATIONS = {"xhumanoid": 44, "xant": 28, "xwalker": 22, "xhalfcheetah": 26, "xhopper": 15}
+
+
+def noise_level(pairs: int, generations=None, stepsize=0.01, decay=0.005) -> float:
+    """Mean |parameter| that weight decay and the noise of the gradient estimate alone
+    give under Adam (xhumanoid/README, "Why the parameters stay at 0.09"): settled, or
+    after `generations` from 0."""
+    noise = 1 / (2 * math.sqrt(6 * pairs))
+    variance = stepsize * noise / (2 * decay)
+    if generations is not None:
+        variance *= 1 - math.exp(-generations * 2 * stepsize * decay / noise)
+    return math.sqrt(2 / math.pi * variance)
+
+
+def sample_sizes(folder: str) -> set:
+    sizes = set()
+    for ini in glob.glob(os.path.join(ROOT, folder, "*.ini")):
+        parser = configparser.ConfigParser()
+        parser.read(ini)
+        sizes.add(parser.getint("ADAPT", "sampleSize"))
+    return sizes
+
+
+def test_humanoid_weight_size_table_is_the_centroids():
+    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    rows = table_after(lines, 0, WEIGHT_SIZE_TABLE)
+    assert len(rows) >= 6
+    for file, run, pairs, generations, worked_out, measured in rows:
+        path = os.path.normpath(os.path.join(HUMANOID, file.strip("`")))
+        folder = os.path.relpath(path, ROOT).split(os.sep)[0]
+        assert sample_sizes(folder) == {int(pairs)}, file
+        assert len(load_stats(path.replace("centroidS", "statS"))) == int(generations), file
+        parameters = np.load(path)[:-2 * OBSERVATIONS[folder]]   # without the normalisation
+        assert f"{np.mean(np.abs(parameters)):.3f}" == measured, file
+        from_zero = int(generations) if "starts near 0" in run else None
+        assert f"{noise_level(int(pairs), from_zero):.3f}" == worked_out, file
