@@ -9,7 +9,6 @@ Two kinds of table are checked against the statS<seed>.npy files they describe:
   come from the first stat row at or after each count (rounded to one decimal).
 The humanoid's table of parameter sizes is checked against the centroid files it names.
 """
-import configparser
 import glob
 import math
 import os
@@ -19,6 +18,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from evorobotpy import config
+from evorobotpy.openai_es import WEIGHT_DECAY
 from evorobotpy.plotstat import first_passed, load_stats, rows_at
 
 COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
@@ -114,24 +115,21 @@ WEIGHT_SIZE_TABLE = "| centroid file | run | pairs | generations | worked out | 
 OBSERVATIONS = {"xhumanoid": 44, "xant": 28, "xwalker": 22, "xhalfcheetah": 26, "xhopper": 15}
 
 
-def noise_level(pairs: int, generations=None, stepsize=0.01, decay=0.005) -> float:
+def noise_level(pairs: int, stepsize: float, generations=None) -> float:
     """Mean |parameter| that weight decay and the noise of the gradient estimate alone
     give under Adam (xhumanoid/README, "Why the parameters stay at 0.09"): settled, or
     after `generations` from 0."""
     noise = 1 / (2 * math.sqrt(6 * pairs))
-    variance = stepsize * noise / (2 * decay)
+    variance = stepsize * noise / (2 * WEIGHT_DECAY)
     if generations is not None:
-        variance *= 1 - math.exp(-generations * 2 * stepsize * decay / noise)
+        variance *= 1 - math.exp(-generations * 2 * stepsize * WEIGHT_DECAY / noise)
     return math.sqrt(2 / math.pi * variance)
 
 
-def sample_sizes(folder: str) -> set:
-    sizes = set()
-    for ini in glob.glob(os.path.join(ROOT, folder, "*.ini")):
-        parser = configparser.ConfigParser()
-        parser.read(ini)
-        sizes.add(parser.getint("ADAPT", "sampleSize"))
-    return sizes
+def es_settings(folder: str) -> set:
+    """The (sampleSize, stepsize) pairs of the folder's .ini files."""
+    adapts = [config.load(ini).adapt for ini in glob.glob(os.path.join(ROOT, folder, "*.ini"))]
+    return {(adapt.sampleSize, adapt.stepsize) for adapt in adapts}
 
 
 def test_humanoid_weight_size_table_is_the_centroids():
@@ -141,9 +139,10 @@ def test_humanoid_weight_size_table_is_the_centroids():
     for file, run, pairs, generations, worked_out, measured in rows:
         path = os.path.normpath(os.path.join(HUMANOID, file.strip("`")))
         folder = os.path.relpath(path, ROOT).split(os.sep)[0]
-        assert sample_sizes(folder) == {int(pairs)}, file
+        [(sample_size, stepsize)] = es_settings(folder)
+        assert sample_size == int(pairs), file
         assert len(load_stats(path.replace("centroidS", "statS"))) == int(generations), file
         parameters = np.load(path)[:-2 * OBSERVATIONS[folder]]   # without the normalisation
         assert f"{np.mean(np.abs(parameters)):.3f}" == measured, file
         from_zero = int(generations) if "starts near 0" in run else None
-        assert f"{noise_level(int(pairs), from_zero):.3f}" == worked_out, file
+        assert f"{noise_level(int(pairs), stepsize, from_zero):.3f}" == worked_out, file
