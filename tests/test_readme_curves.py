@@ -7,7 +7,8 @@ Two kinds of table are checked against the statS<seed>.npy files they describe:
   "not yet" where it never did;
 * the humanoid's tables of "best / mean / centroid" at given step counts, whose cells
   come from the first stat row at or after each count (rounded to one decimal).
-The humanoid's table of parameter sizes is checked against the centroid files it names.
+The humanoid's table of parameter sizes is checked against the centroid files it names,
+and its table of the runs' stretches against their stat rows.
 """
 import glob
 import math
@@ -109,6 +110,29 @@ def test_humanoid_step_tables_are_the_stat_rows(header):
                 continue
             best, mean, centroid = s[i, 2], s[i, 3], s[i, 4]
             assert cell == " / ".join(f"{v:.1f}" for v in (best, mean, centroid)[:count]), (seed, row[0], cell)
+
+
+STRETCH_TABLE = "| run | stretch | workers (`-w`) | beside it | minutes | to steps | generations |"
+STRETCH_RUNS = {"seed 5": 5, "linear": "linear 1"}
+
+
+def test_humanoid_stretch_table_is_the_stat_rows():
+    """Each stretch ends at its run's stat row, its speed is its own steps over its
+    minutes, and each run's last stretch ends where its committed files do."""
+    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    rows = table_after(lines, 0, STRETCH_TABLE)
+    reached = {}   # run -> (stretches so far, steps at the end of the last)
+    for run, stretch, workers, _, minutes, steps, generations, per_worker, _ in rows:
+        stats = load_stats(os.path.join(HUMANOID, HUMANOID_STATS[STRETCH_RUNS[run]]))
+        count, start = reached.get(run, (0, 0))
+        end = int(steps.replace(",", ""))
+        assert int(stretch) == count + 1, (run, stretch)
+        assert stats[int(generations) - 1, 0] == end, (run, stretch)
+        speed = (end - start) / (int(minutes) * 60 * int(workers))
+        assert per_worker == f"{round(speed, -1):,.0f}", (run, stretch, speed)
+        reached[run] = (count + 1, end)
+    for run, (_, end) in reached.items():
+        assert load_stats(os.path.join(HUMANOID, HUMANOID_STATS[STRETCH_RUNS[run]]))[-1, 0] == end, run
 
 
 WEIGHT_SIZE_TABLE = "| centroid file | run | pairs | generations | worked out | measured |"
