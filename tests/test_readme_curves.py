@@ -128,7 +128,7 @@ def test_humanoid_stretch_table_is_the_stat_rows():
         end = int(steps.replace(",", ""))
         assert int(stretch) == count + 1, (run, stretch)
         assert stats[int(generations) - 1, 0] == end, (run, stretch)
-        speed = (end - start) / (int(minutes) * 60 * int(workers))
+        speed = (end - start) / (float(minutes) * 60 * int(workers))
         assert per_worker == f"{round(speed, -1):,.0f}", (run, stretch, speed)
         reached[run] = (count + 1, end)
     for run, (_, end) in reached.items():
