@@ -121,18 +121,19 @@ def test_humanoid_stretch_table_is_the_stat_rows():
     minutes, and each run's last stretch ends where its committed files do."""
     lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
     rows = table_after(lines, 0, STRETCH_TABLE)
+    stats = {run: load_stats(os.path.join(HUMANOID, HUMANOID_STATS[seed])) for run, seed in STRETCH_RUNS.items()}
     reached = {}   # run -> (stretches so far, steps at the end of the last)
     for run, stretch, workers, _, minutes, steps, generations, per_worker, _ in rows:
-        stats = load_stats(os.path.join(HUMANOID, HUMANOID_STATS[STRETCH_RUNS[run]]))
         count, start = reached.get(run, (0, 0))
         end = int(steps.replace(",", ""))
         assert int(stretch) == count + 1, (run, stretch)
-        assert stats[int(generations) - 1, 0] == end, (run, stretch)
+        assert stats[run][int(generations) - 1, 0] == end, (run, stretch)
         speed = (end - start) / (float(minutes) * 60 * int(workers))
         assert per_worker == f"{round(speed, -1):,.0f}", (run, stretch, speed)
         reached[run] = (count + 1, end)
+    assert reached.keys() == stats.keys()
     for run, (_, end) in reached.items():
-        assert load_stats(os.path.join(HUMANOID, HUMANOID_STATS[STRETCH_RUNS[run]]))[-1, 0] == end, run
+        assert stats[run][-1, 0] == end, run
 
 
 WEIGHT_SIZE_TABLE = "| centroid file | run | pairs | generations | worked out | measured |"
