@@ -22,6 +22,7 @@ from conftest import ROOT
 from evorobotpy import config
 from evorobotpy.openai_es import WEIGHT_DECAY
 from evorobotpy.plotstat import first_passed, load_stats, rows_at
+from evorobotpy.problems import make_policy
 
 COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
                      r"prints this toolkit's column")
@@ -137,7 +138,6 @@ def test_humanoid_stretch_table_is_the_stat_rows():
 
 
 WEIGHT_SIZE_TABLE = "| centroid file | run | pairs | generations | worked out | measured |"
-OBSERVATIONS = {"xhumanoid": 44, "xant": 28, "xwalker": 22, "xhalfcheetah": 26, "xhopper": 15}
 
 
 def noise_level(pairs: int, stepsize: float, generations=None) -> float:
@@ -157,6 +157,18 @@ def es_settings(folder: str) -> set:
     return {(adapt.sampleSize, adapt.stepsize) for adapt in adapts}
 
 
+def observation_count(folder: str) -> int:
+    """How many observations the folder's robot has (a centroid file ends with a mean
+    and a scale for each), from the environment its .ini files name."""
+    counts = set()
+    for ini in glob.glob(os.path.join(ROOT, folder, "*.ini")):
+        policy = make_policy(config.load(ini))
+        counts.add(policy.ninputs)
+        policy.env.close()
+    [count] = counts
+    return count
+
+
 def test_humanoid_weight_size_table_is_the_centroids():
     lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
     rows = table_after(lines, 0, WEIGHT_SIZE_TABLE)
@@ -167,7 +179,7 @@ def test_humanoid_weight_size_table_is_the_centroids():
         [(sample_size, stepsize)] = es_settings(folder)
         assert sample_size == int(pairs), file
         assert len(load_stats(path.replace("centroidS", "statS"))) == int(generations), file
-        parameters = np.load(path)[:-2 * OBSERVATIONS[folder]]   # without the normalisation
+        parameters = np.load(path)[:-2 * observation_count(folder)]   # without the normalisation
         assert f"{np.mean(np.abs(parameters)):.3f}" == measured, file
         from_zero = int(generations) if "starts near 0" in run else None
         assert f"{noise_level(int(pairs), stepsize, from_zero):.3f}" == worked_out, file
