@@ -76,7 +76,7 @@ ORIGINAL_LEVEL = {
     "xhalfcheetah": ("halfcheetah.ini", 1300, 1),
     "xant/unpaired": ("../ant-unpaired.ini", 1600, 3),   # each sample its own episodes (xant/README)
     "xwalker": ("walker.ini", 630, 2),
-    "xhumanoid": ("humanoid.ini", 1500, None),
+    "xhumanoid/linear": ("../humanoid-linear.ini", 1500, 1),   # no hidden layer (xhumanoid/README)
     "xdpole": ("ErDpole.ini", 680, 1),
     "xpendulum": ("pendulum.ini", -160, 5),
     "xacrobot": ("acrobot.ini", -90, 5),
