@@ -10,6 +10,7 @@ Two kinds of table are checked against the statS<seed>.npy files they describe:
 The humanoid's table of parameter sizes is checked against the centroid files it names,
 and its table of the runs' stretches against their stat rows.
 """
+import functools
 import glob
 import math
 import os
@@ -157,6 +158,7 @@ def es_settings(folder: str) -> set:
     return {(adapt.sampleSize, adapt.stepsize) for adapt in adapts}
 
 
+@functools.cache   # several table rows name the same folder
 def observation_count(folder: str) -> int:
     """How many observations the folder's robot has (a centroid file ends with a mean
     and a scale for each), from the environment its .ini files name."""
