@@ -79,6 +79,16 @@ def test_importing_the_package_loads_no_numpy():
     assert out.stdout.strip() == "False"
 
 
+def test_the_optimizer_interface_is_a_leaf():
+    """Writing an optimizer loads its plain types only: no network, environment or workers."""
+    code = ("import sys, evorobotpy.optimizer; print(sorted(m for m in sys.modules if m.startswith("
+            "'evorobotpy'))); print('net' in sys.modules, 'multiprocessing' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.splitlines() == [
+        "['evorobotpy', 'evorobotpy.interface', 'evorobotpy.optimizer', 'evorobotpy.seeding']",
+        "False False"]
+
+
 def test_python_m_evorobotpy_is_es_py(workdir):
     write_ini(workdir, "[ADAPT]\nenvironment = CartPole-v1\nmaxmsteps = 0.003\nsampleSize = 4\n"
                        "[POLICY]\nntrials = 1\nnttrials = 2\nmaxsteps = 100\nnhiddens = 3\n")

@@ -150,12 +150,12 @@ def test_workers_are_pinned_to_distinct_cores_only_when_there_are_enough():
 
 def test_jobs_survive_their_compact_form():
     from evorobotpy.evaluation import Job, pack_jobs, unpack_jobs
-    jobs = [Job(3, 7, params=np.arange(4.0), collect=2), Job(1, 11, pair=(5, 2, -1.0), collect=0),
-            Job(1, 12, pair=(5, 3, 1.0))]
+    jobs = [Job(3, 7, params=np.arange(4.0), collect=2), Job(1, 11, member=5, collect=0),
+            Job(1, 12, member=0)]
     back = unpack_jobs(pickle.loads(pickle.dumps(pack_jobs(jobs))))
-    assert [(j.ntrials, j.seed, j.pair, j.collect) for j in back] == [
-        (j.ntrials, j.seed, j.pair, j.collect) for j in jobs] == [(3, 7, None, 2), (1, 11, (5, 2, -1.0), 0),
-                                                                  (1, 12, (5, 3, 1.0), 1)]
+    assert [(j.ntrials, j.seed, j.member, j.collect) for j in back] == [
+        (j.ntrials, j.seed, j.member, j.collect) for j in jobs] == [(3, 7, None, 2), (1, 11, 5, 0),
+                                                                    (1, 12, 0, 1)]
     assert back[0].params.tobytes() == jobs[0].params.tobytes() and back[1].params is None
 
 

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from evorobotpy import seeding
-from evorobotpy.optimizer import Ask, Optimizer
+from evorobotpy.optimizer import Optimizer, Rows
 
 FULL_COVARIANCE_LIMIT = 1000
 
@@ -47,9 +47,9 @@ class CMAES(Optimizer):
         return (f"CMAES: seed {self.seed} maxmsteps {self.config.adapt.maxmsteps:g} popsize "
                 f"{self.es.popsize} sigma0 {self.config.adapt.noisestddev:g} nparams {len(self.es.mean)}")
 
-    def ask(self, generation: int) -> Ask:
+    def ask(self, generation: int) -> Rows:
         self.candidates = np.array(self.es.ask())
-        return Ask(rows=self.candidates, center=np.array(self.es.mean))
+        return Rows(self.candidates, center=np.array(self.es.mean))
 
     def tell(self, fitness: np.ndarray) -> dict:
         self.es.tell(list(self.candidates), list(-fitness))   # cma minimises

@@ -119,7 +119,7 @@ class Coevo2:
     def begin_generation(self):
         """Normalisation from all statistics so far (none: coevo2 refuses normalize = 1)."""
         self.policy.update_normalization()
-        self.evaluator.set_context(Context(self.seed))
+        self.evaluator.set_context(Context())
 
     def evaluate_jobs(self, jobs):
         """Fitness of each job, in order; counts the steps."""

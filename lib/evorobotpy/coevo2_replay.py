@@ -114,7 +114,7 @@ class Arena:
         """Predator reward of every (predator, prey) pair: a len(predators) x len(prey) matrix."""
         if self.evaluator is None:
             self.evaluator = evaluators.make_evaluator(self.config, self.policy, self.workers)
-            self.evaluator.set_context(evaluation.Context(self.seed))
+            self.evaluator.set_context(evaluation.Context())
         results = self.evaluator.run(coevo2.match_jobs(self.episode_seed, predators, prey))
         return np.array([r.fitness for r in results]).reshape(len(predators), len(prey))
 

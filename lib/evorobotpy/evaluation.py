@@ -1,13 +1,13 @@
 """Evaluating candidates: in this process, or in long-lived worker processes.
 
 An algorithm hands a list of Jobs to an evaluator and gets, in job order, each job's
-fitness, steps and normalisation statistics. A job names its parameters either
-directly or as an OpenAI-ES perturbation (generation, pair, sign) that the worker
-rebuilds from the generation's perturbation matrix (read from shared memory, or
-redrawn from the seed on a Ray node), so per generation only the centroid, seeds and
-fitnesses travel.
-Every job runs through `run_job`, whichever evaluator runs it, and the caller folds the
-results in job order: the numbers are the same for any number of workers.
+fitness, steps and normalisation statistics. A job carries its parameters, or names a
+member of the generation's family of candidates (OpenAI-ES's mirrored pairs,
+evorobotpy.interface), which the worker rebuilds from the family's perturbations (read
+from shared memory, or redrawn from the seed on a Ray node), so per generation only the
+centre, seeds and fitnesses travel.
+Every job list runs through `run_jobs`, whichever evaluator runs it, and the caller folds
+the results in job order: the numbers are the same for any number of workers.
 
 Worker processes get a generation's perturbation matrix through shared memory (the
 master has drawn it anyway) and each evaluation's job list in one message, then take
@@ -15,6 +15,8 @@ its batches themselves, one at a time, from a counter they share, and write each
 figures into a shared results array: the master pickles a few arrays per evaluation and
 is not woken for every batch.
 """
+from __future__ import annotations
+
 import collections
 import dataclasses
 import multiprocessing
@@ -26,100 +28,118 @@ import sys
 import threading
 import time
 import traceback
+from collections.abc import Sequence
 from multiprocessing import resource_tracker, shared_memory
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from evorobotpy import problems, seeding
+from evorobotpy import problems
 from evorobotpy.errors import UsageError
 from evorobotpy.policy import Collect
+
+if TYPE_CHECKING:
+    from evorobotpy.interface import MirroredPairs
 
 
 @dataclasses.dataclass
 class Job:
     ntrials: int
-    seed: int                      # episode seed
-    params: np.ndarray = None      # explicit parameters, or
-    pair: tuple = None             # (generation, pair index, sign) of the context's centroid
-    collect: int = Collect.SAMPLED  # which episodes feed the normalisation statistics
+    seed: int                          # episode seed
+    params: np.ndarray | None = None   # explicit parameters, or
+    member: int | None = None          # the candidate's number in the context's family
+    collect: int = Collect.SAMPLED     # which episodes feed the normalisation statistics
 
 
 @dataclasses.dataclass
 class Context:
-    """What all jobs of a generation share."""
-    run_seed: int
-    centroid: np.ndarray = None
-    sigma: float = 0.0
-    normvector: np.ndarray = None
-    pairs: int = 0                 # rows of the generation's perturbation matrix
-    noise: np.ndarray = None       # that matrix, when the evaluator shares our memory
+    """What all jobs of a generation share: the normalisation vector, and the family of
+    candidates (MirroredPairs) whose members jobs name."""
+    normvector: np.ndarray | None = None
+    family: MirroredPairs | None = None
 
 
 @dataclasses.dataclass
 class Result:
     fitness: float
     steps: int
-    norm_stats: tuple = None       # (sum, sum of squares, count) collected, or None
-    seconds: float = 0.0           # wall time of the episodes (for benchmarks: what is not machinery)
+    norm_stats: tuple | None = None   # (sum, sum of squares, count) collected, or None
+    seconds: float = 0.0              # wall time of the episodes (for benchmarks: what is not machinery)
 
 
-def perturbed(centroid: np.ndarray, sigma: float, noise: np.ndarray, sign: float,
-              out: np.ndarray = None) -> np.ndarray:
-    """centroid + sign * sigma * noise, computed the same way in every process."""
-    out = np.multiply(noise, sign * sigma, out=out)
-    out += centroid
-    return out
+class Rollouts(Protocol):
+    """What an evaluator needs of a policy (evorobotpy.policy.Policy)."""
+    nparams: int
+    collected_stats: tuple | None
+
+    def set_params(self, x: np.ndarray) -> None: ...
+
+    def rollout(self, ntrials: int, seed: int, collect: int = ...) -> tuple[float, int]: ...
+
+    def set_normalization_vector(self, vector: np.ndarray | None) -> None: ...
+
+
+class Evaluator(Protocol):
+    """Runs jobs for a run: in this process, in worker processes or on a Ray cluster,
+    with the same results in the same order."""
+
+    def set_context(self, context: Context) -> None:
+        """What the next evaluations' jobs share (sent once per generation)."""
+        ...
+
+    def run(self, jobs: Sequence[Job]) -> list[Result]:
+        """Each job's result, in job order."""
+        ...
+
+    def close(self) -> None: ...
 
 
 class Scratch:
-    """Per-evaluator buffers: the candidate vector and the last perturbations redrawn."""
+    """Per-evaluator buffer: the candidate vector rebuilt from a family."""
 
-    def __init__(self, size):
+    def __init__(self, size: int) -> None:
         self.candidate = np.empty(size)
-        self.noise, self.noise_key = None, None
 
 
 def job_params(job: Job, context: Context, scratch: Scratch) -> np.ndarray:
     if job.params is not None:
         return job.params
-    t, index, sign = job.pair
-    noise = context.noise
-    if noise is None:   # redraw the generation's matrix once, for all its jobs here
-        if scratch.noise_key != (context.run_seed, t):
-            scratch.noise = seeding.perturbations(context.run_seed, t, context.pairs,
-                                                  len(context.centroid))
-            scratch.noise_key = (context.run_seed, t)
-        noise = scratch.noise
-    return perturbed(context.centroid, context.sigma, noise[index], sign, out=scratch.candidate)
+    if context.family is None or job.member is None:
+        raise ValueError("a job names a family member, but the context has no family")
+    return context.family.parameters(job.member, out=scratch.candidate)
 
 
-def run_job(policy, job: Job, context: Context, scratch: Scratch) -> Result:
+def run_job(policy: Rollouts, job: Job, context: Context, scratch: Scratch) -> Result:
     policy.set_params(job_params(job, context, scratch))
     start = time.perf_counter()
     fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect)
     return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
 
 
-def pack_jobs(jobs: list) -> dict:
+def run_jobs(policy: Rollouts, jobs: Sequence[Job], context: Context, scratch: Scratch) -> list[Result]:
+    """The results of `jobs`, in order: how every evaluator, and every worker, runs a list
+    of jobs with its policy."""
+    return [run_job(policy, job, context, scratch) for job in jobs]
+
+
+def pack_jobs(jobs: Sequence[Job]) -> dict:
     """A job list as a few arrays (plus the explicit parameter vectors), cheap to pickle."""
-    pairs = [job.pair or (-1, -1, 0.0) for job in jobs]
     return {"ntrials": np.array([job.ntrials for job in jobs], dtype=np.int64),
             "seed": np.array([job.seed for job in jobs], dtype=np.int64),
-            "pair": np.array([pair[:2] for pair in pairs], dtype=np.int64).reshape(-1, 2),
-            "sign": np.array([pair[2] for pair in pairs], dtype=np.float64),
+            "member": np.array([-1 if job.member is None else job.member for job in jobs], dtype=np.int64),
             "collect": np.array([job.collect for job in jobs], dtype=np.int64),
             "params": {i: job.params for i, job in enumerate(jobs) if job.params is not None}}
 
 
-def unpack_jobs(packed: dict) -> list:
+def unpack_jobs(packed: dict) -> list[Job]:
     jobs = []
-    columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["collect"].tolist())
-    for i, (ntrials, seed, collect) in enumerate(columns):
+    columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["member"].tolist(),
+                  packed["collect"].tolist())
+    for i, (ntrials, seed, member, collect) in enumerate(columns):
         if i in packed["params"]:
             jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect))
         else:
-            t, index = packed["pair"][i].tolist()
-            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i])), collect=collect))
+            jobs.append(Job(ntrials, seed, member=member, collect=collect))
     return jobs
 
 
@@ -181,17 +201,16 @@ class SharedArrayView:
 class SerialEvaluator:
     """Runs the jobs one after the other with the caller's own policy."""
 
-    def __init__(self, policy):
+    def __init__(self, policy: Rollouts) -> None:
         self.policy = policy
-        self.context = None
+        self.context = Context()
 
     def set_context(self, context: Context) -> None:
         self.context = context
         self.policy.set_normalization_vector(context.normvector)
 
-    def run(self, jobs: list) -> list:
-        scratch = Scratch(self.policy.nparams)
-        return [run_job(self.policy, job, self.context, scratch) for job in jobs]
+    def run(self, jobs: Sequence[Job]) -> list[Result]:
+        return run_jobs(self.policy, jobs, self.context, Scratch(self.policy.nparams))
 
     def close(self) -> None:
         pass
@@ -233,7 +252,7 @@ def _worker_main(connection, config, core, next_batch, master):
         os.sched_setaffinity(0, {core})
     try:
         policy = problems.make_policy(config)
-        context, scratch = None, Scratch(policy.nparams)
+        context, scratch = Context(), Scratch(policy.nparams)
         while True:
             message = next_message(connection, master)
             if message[0] == "run":
@@ -245,7 +264,8 @@ def _worker_main(connection, config, core, next_batch, master):
             elif message[0] == "context":
                 context, noise = message[1], message[2]
                 if noise is not None:
-                    context = dataclasses.replace(context, noise=noise_view.view(*noise))
+                    family = context.family.with_noise(noise_view.view(*noise))
+                    context = dataclasses.replace(context, family=family)
                 policy.set_normalization_vector(context.normvector)
             else:
                 return
@@ -270,8 +290,8 @@ def run_batches(policy, jobs, batches, context, scratch, next_batch, results) ->
             next_batch.value = k + 1
         if k >= len(batches):
             return stats
-        for i in batches[k]:
-            result = run_job(policy, jobs[i], context, scratch)
+        batch = batches[k]
+        for i, result in zip(batch, run_jobs(policy, [jobs[i] for i in batch], context, scratch)):
             results[i] = (result.fitness, result.steps, result.seconds)
             if result.norm_stats is not None:
                 stats[i] = result.norm_stats
@@ -392,8 +412,12 @@ class ProcessEvaluator:
         self.noise, self.results = SharedArray(), SharedArray()
 
     def set_context(self, context: Context) -> None:
-        noise = None if context.noise is None else self.noise.publish(context.noise)
-        self._send_all(("context", dataclasses.replace(context, noise=None), noise))
+        """The family travels without its perturbations, which go to shared memory."""
+        family, noise = context.family, None
+        if family is not None and family.noise is not None:
+            noise = self.noise.publish(family.noise)
+            context = dataclasses.replace(context, family=family.with_noise(None))
+        self._send_all(("context", context, noise))
 
     def _send_all(self, message):
         """One pickling for every worker."""

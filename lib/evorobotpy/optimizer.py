@@ -1,57 +1,36 @@
 """The interface every optimizer of es.py implements, in the ask/tell manner of `cma`.
 
 Each generation the runner (evorobotpy.runner) calls `ask(generation)`, evaluates the
-candidates it describes, and calls `tell(fitness)` with their fitnesses in order. The
-runner does everything else: the episodes' seeds, post-evaluation, best/bestg, console
-lines, output files and checkpoints. An optimizer only decides where to search.
+candidates it describes (`Rows`, or `MirroredPairs` that workers rebuild from the seed:
+evorobotpy.interface), and calls `tell(fitness)` with their fitnesses in order; every
+`saveeachg` generations it saves what `snapshot()` returns, and every generation it
+checkpoints `state()`, from which `set_state` resumes. The runner does everything else:
+the episodes' seeds, post-evaluation, best/bestg, console lines, output files and
+checkpoints. An optimizer only decides where to search.
 
 A user's optimizer lives in their own module and is named in the .ini as
 `algo = mypackage.mymodule:MyOptimizer` (or after -a); it subclasses Optimizer, or at
-least provides everything that `missing_members` checks.
+least provides every member of `REQUIRED`. Its own [ADAPT] options are declared in
+`options` (Option rows) and read, validated, from `config.adapt`.
+
+This module imports nothing of the toolkit but its plain types, so that writing an
+optimizer loads no environment, network or worker machinery.
 """
-import dataclasses
+from __future__ import annotations
+
 from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from evorobotpy.evaluation import perturbed
+from evorobotpy.interface import Candidates, MirroredPairs, Option, Rows
 
+if TYPE_CHECKING:
+    from evorobotpy.config import Config
 
-@dataclasses.dataclass
-class Ask:
-    """A generation's candidates, described so that a worker can rebuild each of them.
+__all__ = ["Ask", "Candidates", "MirroredPairs", "Optimizer", "Option", "REQUIRED", "Rows", "missing_members"]
 
-    Either `rows` (one candidate per row) or `pairs` > 0: OpenAI-ES pairs, candidates
-    center + sigma * noise[b] and center - sigma * noise[b] for b = 0 .. pairs-1 (in that
-    order), where noise = seeding.perturbations(seed, generation, pairs, len(center)):
-    workers redraw it from the seed, so only the centre travels.
-    `center`, if given, is evaluated too when [ADAPT] evalCenter = 1.
-    `pairs_share_episodes` False gives each sample of a pair its own episodes."""
-    rows: np.ndarray = None
-    pairs: int = 0
-    center: np.ndarray = None
-    sigma: float = 0.0
-    noise: np.ndarray = None
-    pairs_share_episodes: bool = True
-
-    @property
-    def size(self) -> int:
-        return 2 * self.pairs if self.pairs else len(self.rows)
-
-    def episodes(self, i: int) -> int:
-        """Whose episodes candidate i plays: the two of a pair share theirs (unless
-        `pairs_share_episodes` is False); i == size stands for the centre, which plays
-        those of an index after the last candidate's."""
-        shared = self.pairs and self.pairs_share_episodes
-        if i == self.size:
-            return self.pairs if shared else self.size
-        return i // 2 if shared else i
-
-    def candidate(self, i: int, out: np.ndarray = None) -> np.ndarray:
-        """The parameters of candidate i (written into `out` for pairs)."""
-        if not self.pairs:
-            return self.rows[i]
-        return perturbed(self.center, self.sigma, self.noise[i // 2], 1.0 if i % 2 == 0 else -1.0, out=out)
+Ask = Rows   # the name that optimizers written before MirroredPairs existed use: Ask(rows=...)
 
 
 class Optimizer:
@@ -67,10 +46,11 @@ class Optimizer:
     """
     name = "optimizer"
     summary = "centroid {centroid:.2f} bestsam {bestsam:.2f} avg {avg:.2f}"
-    stat_columns = ("avg", "centroid", "bestsam")
+    stat_columns: tuple[str, ...] = ("avg", "centroid", "bestsam")
     fit_head = "eval"
+    options: tuple[Option, ...] = ()   # its own [ADAPT] options, read from config.adapt
 
-    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+    def __init__(self, center: np.ndarray, config: Config, seed: int) -> None:
         """`center`: the initial parameters; `config`: the run's Config; `seed`: the run's."""
         self.config, self.seed = config, seed
 
@@ -78,35 +58,42 @@ class Optimizer:
         """The line printed when the run starts."""
         return f"{self.name}: seed {self.seed}"
 
-    def ask(self, generation: int) -> Ask:
+    def ask(self, generation: int) -> Candidates:
+        """The candidates of `generation` (1, 2, ...): Rows or MirroredPairs."""
         raise NotImplementedError
 
-    def tell(self, fitness: np.ndarray) -> dict:
+    def tell(self, fitness: np.ndarray) -> dict[str, float]:
         """Update from the fitnesses of the asked candidates; return figures for the line."""
         raise NotImplementedError
 
     @property
-    def center(self) -> np.ndarray:
+    def center(self) -> np.ndarray | None:
         """The current estimate (saved as centroidS<seed>.npy), or None for a population."""
         return None
 
-    def state(self) -> dict:
-        """Arrays from which set_state restores the optimizer exactly (for checkpoints)."""
+    def state(self) -> dict[str, Any]:
+        """Numeric arrays and strings (np.array(text)) from which set_state restores the
+        optimizer exactly, for checkpoints."""
         raise NotImplementedError
 
-    def set_state(self, state: Mapping) -> None:
+    def set_state(self, state: Mapping[str, np.ndarray]) -> None:
         raise NotImplementedError
+
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Arrays saved every [ADAPT] saveeachg generations as S<seed>G<g><key>.npy (none
+        by default)."""
+        return {}
 
 
 REQUIRED = ("name", "ask", "tell", "center", "state", "set_state", "header", "summary",
-            "stat_columns", "fit_head")
+            "stat_columns", "fit_head", "snapshot", "options")
+ABSTRACT = ("ask", "tell", "state", "set_state")   # what a subclass must write itself
 
 
-def missing_members(cls) -> list:
+def missing_members(cls: object) -> list[str]:
     """The members of the interface that `cls` lacks (empty for a valid optimizer)."""
     if not isinstance(cls, type):
         return list(REQUIRED)
     return [name for name in REQUIRED if not hasattr(cls, name)
-            or (issubclass(cls, Optimizer) and name in ("ask", "tell", "state", "set_state")
+            or (issubclass(cls, Optimizer) and name in ABSTRACT
                 and getattr(cls, name) is getattr(Optimizer, name))]
-

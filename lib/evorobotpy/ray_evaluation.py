@@ -9,7 +9,7 @@ others); without it a local Ray instance starts with one CPU per worker.
 import dataclasses
 
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Scratch, WorkerError, dispatch, run_job
+from evorobotpy.evaluation import Context, Scratch, WorkerError, dispatch, run_jobs
 
 
 def _import_ray():
@@ -34,20 +34,21 @@ class RayEvaluator:
                 from evorobotpy import problems
                 self.policy = problems.make_policy(config)
                 self.scratch = Scratch(self.policy.nparams)
-                self.context = None
+                self.context = Context()
 
             def set_context(self, context):
                 self.context = context
                 self.policy.set_normalization_vector(context.normvector)
 
             def run(self, batch):
-                return [(index, run_job(self.policy, job, self.context, self.scratch))
-                        for index, job in batch]
+                results = run_jobs(self.policy, [job for _, job in batch], self.context, self.scratch)
+                return [(index, result) for (index, _), result in zip(batch, results)]
 
         self.actors = [Worker.remote(config) for _ in range(workers)]
 
-    def set_context(self, context) -> None:
-        context = dataclasses.replace(context, noise=None)   # actors redraw what they need
+    def set_context(self, context: Context) -> None:
+        if context.family is not None:   # actors redraw the perturbations they need
+            context = dataclasses.replace(context, family=context.family.with_noise(None))
         self._get([actor.set_context.remote(context) for actor in self.actors])
 
     def _get(self, refs):

@@ -21,7 +21,7 @@ import numpy as np
 
 from evorobotpy import files, runs, seeding
 from evorobotpy.evaluation import Context, Job, Result, SerialEvaluator
-from evorobotpy.optimizer import Ask
+from evorobotpy.interface import Candidates
 from evorobotpy.policy import Collect
 
 NO_FITNESS = -999999999.0
@@ -74,18 +74,19 @@ class Runner:
             return self.seed + t
         return seeding.derive(self.seed, seeding.EPISODES, t, index)
 
-    def jobs(self, ask: Ask, t: int) -> list:
-        """The jobs of the asked candidates, then of the centre if it is to be evaluated."""
+    def jobs(self, ask: Candidates, t: int) -> list:
+        """The jobs of the asked candidates, then of the centre if it is to be evaluated.
+        A candidate that workers rebuild is named by its number, others carry their
+        parameters."""
         ntrials = self.policy.ntrials
         # normposteval leaves the statistics to the post-evaluations
         collect = Collect.NONE if self.config.adapt.normposteval else Collect.SAMPLED
-        if ask.pairs:
-            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(2 * b + k)), pair=(t, b, sign),
-                        collect=collect)
-                    for b in range(ask.pairs) for k, sign in enumerate((1.0, -1.0))]
+        if ask.workers_rebuild:
+            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(i)), member=i, collect=collect)
+                    for i in range(ask.size)]
         else:
-            jobs = [Job(ntrials, self.episode_seed(t, i), params=row, collect=collect)
-                    for i, row in enumerate(ask.rows)]
+            jobs = [Job(ntrials, self.episode_seed(t, ask.episodes(i)), params=ask.parameters(i),
+                        collect=collect) for i in range(ask.size)]
         if ask.center is not None and self.config.adapt.evalcenter:
             jobs.append(Job(ntrials, self.episode_seed(t, ask.episodes(ask.size)), params=ask.center,
                             collect=collect))
@@ -97,20 +98,19 @@ class Runner:
         ask = self.optimizer.ask(t)
         self.policy.update_normalization()     # from all the statistics so far
         normvector = self.policy.normvector.copy() if self.policy.normalize else None
-        self.evaluator.set_context(Context(self.seed, ask.center if ask.pairs else None, ask.sigma,
-                                           normvector, ask.pairs, ask.noise))
+        self.evaluator.set_context(Context(normvector, ask if ask.workers_rebuild else None))
         results = self.evaluate_jobs(self.jobs(ask, t))
         fitness = results[:ask.size]
-        candidate = np.empty(self.policy.nparams) if ask.pairs else None
+        candidate = np.empty(self.policy.nparams)
         for i in range(ask.size):
             if fitness[i] > self.bestfit:     # rebuild a candidate only when it is kept
-                self.consider_best(fitness[i], ask.candidate(i, out=candidate))
+                self.consider_best(fitness[i], ask.parameters(i, out=candidate))
         best = int(np.argmax(fitness))
         centroid = float("nan")
         if len(results) > ask.size:
             centroid = results[ask.size]
             self.consider_best(centroid, ask.center)
-        self.post_evaluate(ask.center if centroid > fitness[best] else ask.candidate(best, out=candidate))
+        self.post_evaluate(ask.center if centroid > fitness[best] else ask.parameters(best, out=candidate))
         figures = dict(centroid=centroid, bestsam=float(fitness[best]), avg=float(fitness.mean()))
         figures.update(self.optimizer.tell(fitness))
         if self.optimizer.center is not None:
@@ -237,15 +237,15 @@ class Runner:
         return ["generation", "steps", "bestfit", "bestgfit", *self.optimizer.stat_columns]
 
     def save_snapshot(self) -> None:
-        """Every saveeachg generations, the optimizer's snapshot arrays (if it has any:
-        OpenAI-ES saves its centre and Adam moments) and the normalisation vector."""
-        snapshot = getattr(self.optimizer, "snapshot", None)
-        if snapshot is None:
-            return
+        """Every saveeachg generations, the optimizer's snapshot arrays (OpenAI-ES: its
+        centre and Adam moments) and, if it has any, the normalisation vector."""
         g, every = self.generation_count, self.config.adapt.saveeachg
         if every <= 0 or g % every:
             return
-        for suffix, array in snapshot().items():
+        snapshot = self.optimizer.snapshot()
+        if not snapshot:
+            return
+        for suffix, array in snapshot.items():
             files.save_npy(self.path(f"S{{s}}G{g}{suffix}.npy"), array)
         if self.policy.normalize:
             files.save_npy(self.path(f"S{{s}}G{g}n.npy"), self.policy.normvector)

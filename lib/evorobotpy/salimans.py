@@ -16,9 +16,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from evorobotpy import openai_es, seeding
+from evorobotpy import openai_es
 from evorobotpy.openai_es import Adam, centered_ranks  # noqa: F401  (the update's parts, for tests)
-from evorobotpy.optimizer import Ask, Optimizer
+from evorobotpy.optimizer import MirroredPairs, Optimizer
 
 
 class Salimans(Optimizer):
@@ -32,7 +32,7 @@ class Salimans(Optimizer):
         self.sigma = config.adapt.noisestddev
         self.theta = np.array(center, dtype=np.float64)
         self.adam = Adam(len(center), config.adapt.stepsize)
-        self.noise = None
+        self.asked: MirroredPairs | None = None
 
     def header(self) -> str:
         a = self.config.adapt
@@ -44,14 +44,15 @@ class Salimans(Optimizer):
                 f"stepsize {a.stepsize:g} noiseStdDev {self.sigma:g} wdecay {a.wdecay} "
                 f"sameEnvCond {a.sameenvcond}{extras} nparams {len(self.theta)}")
 
-    def ask(self, generation: int) -> Ask:
+    def ask(self, generation: int) -> MirroredPairs:
         """Antithetic pairs around theta; any process can redraw the noise from (seed, t)."""
-        self.noise = seeding.perturbations(self.seed, generation, self.pairs, len(self.theta))
-        return Ask(pairs=self.pairs, center=self.theta, sigma=self.sigma, noise=self.noise,
-                   pairs_share_episodes=self.config.adapt.pairsameenv)
+        self.asked = MirroredPairs.drawn(self.theta, self.sigma, self.pairs, self.seed, generation,
+                                         share_episodes=self.config.adapt.pairsameenv)
+        return self.asked
 
     def tell(self, fitness: np.ndarray) -> dict:
-        openai_es.update(self.theta, self.adam, self.noise, fitness, self.sigma,
+        assert self.asked is not None, "tell before ask"
+        openai_es.update(self.theta, self.adam, self.asked.draw(), fitness, self.sigma,
                          self.config.adapt.wdecay == 1)
         return {"weightsize": float(np.mean(np.abs(self.theta)))}
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from evorobotpy import seeding
 from evorobotpy.errors import UsageError
-from evorobotpy.optimizer import Ask, Optimizer
+from evorobotpy.optimizer import Optimizer, Rows
 
 
 class SSS(Optimizer):
@@ -38,10 +38,10 @@ class SSS(Optimizer):
         return (f"{self.name}: seed {self.seed} maxmsteps {self.config.adapt.maxmsteps:g} popSize "
                 f"{self.size} noiseStdDev {self.sigma:g} nparams {self.population.shape[1]}")
 
-    def ask(self, generation: int) -> Ask:
+    def ask(self, generation: int) -> Rows:
         """Every individual anew (survivors too: fitness is noisy); no single centre."""
         self.generation = generation
-        return Ask(rows=self.population)
+        return Rows(self.population)
 
     def tell(self, fitness: np.ndarray) -> dict:
         """The worse half becomes mutated copies of the better half, rank by rank."""

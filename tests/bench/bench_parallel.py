@@ -100,7 +100,7 @@ def start_up_seconds(cfg, method):
     finally:
         evaluation.start_method = chosen
     try:
-        evaluator.set_context(evaluation.Context(1, normvector=policy.normvector.copy() if policy.normalize else None))
+        evaluator.set_context(evaluation.Context(normvector=policy.normvector.copy() if policy.normalize else None))
         evaluator.run([evaluation.Job(1, 1, params=policy.params.copy())])
         return time.perf_counter() - start
     finally:
