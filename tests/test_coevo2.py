@@ -334,3 +334,14 @@ def test_coevo2_needs_two_heterogeneous_robots(tmp_path):
     assert_usage_error(run_es(["-f", "test.ini", "-s", 1, "-t", "p-0"], folder), "heterogeneous = 1")
     write_ini(folder, ini_text().replace("nrobots = 2", "nrobots = 1"))
     assert_usage_error(run_es(["-f", "test.ini", "-s", 1], folder), "nrobots")
+
+
+def test_api_evolve_gives_coevo2_rows_with_the_columns_coevo2_declares(tmp_path):
+    from evorobotpy import api
+    run = api.evolve("ErPredprey", seed=3, outdir=str(tmp_path), algo="coevo2", nrobots=2, heterogeneous=1,
+                     popsize=4, selsize=2, esiterations=1, generations=2, sampleSize=2, maxsteps=60, nhiddens=3)
+    assert run.columns == ("steps", "side", "popfit", "local", "accepted", "gain", "weights")
+    assert run.stats.shape == (2, 7) and run.stats[:, 1].tolist() == [coevo2.PREDATORS, coevo2.PREY]
+    assert run.bestg is None and run.best is None
+    header = (tmp_path / "statS3.csv").read_text().splitlines()[0]
+    assert header == "generation," + ",".join(run.columns)

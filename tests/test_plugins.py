@@ -187,8 +187,13 @@ def test_a_plugin_resumes_exactly_from_its_checkpoint(tmp_path):
     assert np.array_equal(second.optimizer.x, whole.optimizer.x)
 
 
-def test_resolve_gives_the_built_in_classes_by_name():
+def test_resolve_gives_the_built_in_algorithms_by_name():
+    from evorobotpy import coevo2, coevo2_replay, replay
     from evorobotpy.salimans import Salimans
-    assert resolve("Salimans", "-a", "t.ini") is Salimans
+    salimans = resolve("Salimans", "-a", "t.ini")
+    assert salimans.cls is Salimans and salimans.replay is replay.run
+    assert salimans.make_run.func is Runner and salimans.make_run.args == (Salimans,)
+    co = resolve("coevo2", "-a", "t.ini")      # its own run, and its own test commands
+    assert co.make_run is coevo2.Coevo2 and co.replay is coevo2_replay.run
     with pytest.raises(UsageError, match="unknown algorithm 'Foo'"):
         resolve("Foo", "-a", "t.ini")

@@ -1,40 +1,69 @@
-"""From an algorithm's name (`[ADAPT] algo` or -a) to the run that es.py starts.
+"""From an algorithm's name (`[ADAPT] algo` or -a) to what es.py runs: one table.
 
-The toolkit's algorithms are listed by name. Anything of the form `module:Class` is a
-user's optimizer (evorobotpy.optimizer's interface): `module` is imported as Python
-imports it (an installed package, or a module in the current folder under
-`python -m evorobotpy`), or else read from `module.py` (dots as folders) beside the
-.ini file. Every such optimizer runs in the same runner as the toolkit's own.
+Every algorithm is an `Algorithm`: how to build the run of one replication, how to
+replay its results (es.py -t / -T) and the [ADAPT] options of its own. The toolkit's
+are listed by name in `BUILT_IN`. Anything of the form `module:Class` is a user's
+optimizer (evorobotpy.optimizer's interface): `module` is imported as Python imports it
+(an installed package, or a module in the current folder under `python -m
+evorobotpy`), or else read from `module.py` (dots as folders) beside the .ini file.
+Every ask/tell optimizer runs in the same runner as the toolkit's own.
 """
+from __future__ import annotations
+
+import dataclasses
+import functools
 import importlib
 import importlib.util
 import os
 import sys
+from collections.abc import Callable
+from types import ModuleType
+from typing import Any
 
+from evorobotpy import coevo2, coevo2_replay, replay
+from evorobotpy.cmaes import CMAES
 from evorobotpy.errors import UsageError
+from evorobotpy.interface import Option
 from evorobotpy.optimizer import missing_members
 from evorobotpy.runner import Runner
+from evorobotpy.salimans import Salimans
+from evorobotpy.sss import SSS, HillClimber
 
-BUILT_IN = {           # name -> (module of this package, class)
-    "Salimans": ("salimans", "Salimans"),
-    "SSS": ("sss", "SSS"),
-    "ssshc": ("sss", "HillClimber"),
-    "CMAES": ("cmaes", "CMAES"),
-    "coevo2": ("coevo2", "Coevo2"),
+# make_run(policy, config, seed, outdir, evaluator) -> the run, whose run() evolves
+RunFactory = Callable[..., Any]
+
+
+@dataclasses.dataclass(frozen=True)
+class Algorithm:
+    name: str                               # as named: "Salimans", "mymodule:MyOptimizer"
+    cls: type                               # the optimizer class (or coevo2's run class)
+    make_run: RunFactory
+    replay: Callable[[Any, Any], None]      # replay(config, args): es.py -t / -T
+    options: tuple[Option, ...] = ()        # its own [ADAPT] options
+
+    @classmethod
+    def ask_tell(cls, name: str, optimizer: type) -> Algorithm:
+        """An ask/tell optimizer, run by the runner and replayed as every policy is."""
+        return cls(name, optimizer, functools.partial(Runner, optimizer), replay.run,
+                   tuple(getattr(optimizer, "options", ())))
+
+
+BUILT_IN = {
+    "Salimans": Algorithm.ask_tell("Salimans", Salimans),
+    "SSS": Algorithm.ask_tell("SSS", SSS),
+    "ssshc": Algorithm.ask_tell("ssshc", HillClimber),
+    "CMAES": Algorithm.ask_tell("CMAES", CMAES),
+    "coevo2": Algorithm("coevo2", coevo2.Coevo2, coevo2.Coevo2, coevo2_replay.run),
 }
-RUNNERS = {"coevo2"}   # algorithms that are their own runner, not an ask/tell optimizer
-# algorithms whose -t/-T commands are not replay.run's: name -> module with a run(config, args)
-TEST_MODES = {"coevo2": "coevo2_replay"}
 
 
-def resolve(name: str, label: str, ini_path: str) -> type:
-    """The class named `name`; UsageError with one line if it cannot be had. `label` says
-    where the name was given (-a or [ADAPT] algo)."""
+def resolve(name: str, label: str, ini_path: str) -> Algorithm:
+    """The algorithm named `name`; UsageError with one line if it cannot be had. `label`
+    says where the name was given (-a or [ADAPT] algo)."""
     if ":" not in name:
         if name not in BUILT_IN:
             raise UsageError(f"unknown algorithm {name!r}; choose one of {', '.join(BUILT_IN)}")
-        module, cls = BUILT_IN[name]
-        return getattr(importlib.import_module(f"evorobotpy.{module}"), cls)
+        return BUILT_IN[name]
     module_name, _, class_name = name.partition(":")
     if not module_name or not class_name:
         raise UsageError(f"{label} = {name}: expected module:Class, e.g. myoptimizers:OnePlusOne")
@@ -46,10 +75,10 @@ def resolve(name: str, label: str, ini_path: str) -> type:
     if missing:
         raise UsageError(f"{label} = {name}: not an optimizer (evorobotpy.optimizer.Optimizer): "
                          f"it lacks {', '.join(missing)}")
-    return cls
+    return Algorithm.ask_tell(name, cls)
 
 
-def _import(module_name, label, name, ini_path):
+def _import(module_name: str, label: str, name: str, ini_path: str) -> ModuleType:
     beside_ini = os.path.join(os.path.dirname(os.path.abspath(ini_path)), *module_name.split(".")) + ".py"
     try:
         return importlib.import_module(module_name)
@@ -60,6 +89,7 @@ def _import(module_name, label, name, ini_path):
         raise UsageError(f"{label} = {name}: importing {module_name} failed "
                          f"({type(err).__name__}: {err})") from None
     spec = importlib.util.spec_from_file_location(module_name, beside_ini)
+    assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
     try:
@@ -69,15 +99,3 @@ def _import(module_name, label, name, ini_path):
         raise UsageError(f"{label} = {name}: importing {beside_ini} failed "
                          f"({type(err).__name__}: {err})") from None
     return module
-
-
-def test_mode(name: str) -> str:
-    """The module whose run(config, args) replays for this algorithm (es.py -t / -T)."""
-    return f"evorobotpy.{TEST_MODES.get(name, 'replay')}"
-
-
-def make_run(name: str, cls: type, policy, config, seed: int, outdir: str, evaluator):  # -> Runner or Coevo2
-    """The object whose run() evolves one replication."""
-    if name in RUNNERS:
-        return cls(policy, config, seed, outdir, evaluator)
-    return Runner(cls, policy, config, seed, outdir, evaluator)

@@ -17,7 +17,6 @@ Flags:
   -o VIDEO   with -t/-T: also write the test episodes to VIDEO (.gif or .mp4)
   -w N       worker processes, overrides [ADAPT] workers (0: one per core)
 """
-import importlib
 import os
 
 from evorobotpy import config as configuration
@@ -81,29 +80,19 @@ def main(argv: list) -> int:
         print(configuration.describe_options())   # as the original, every .ini option
         return 0
     args = parse_arguments(argv)
-    config = configuration.load(args.inifile)
     # imported here, not above: numpy comes with it, after run() has limited BLAS threads
-    from evorobotpy import algorithms, evaluators, problems
-    algo_name = args.algo or config.adapt.algo
-    algo = algorithms.resolve(algo_name, "-a" if args.algo else "[ADAPT] algo", args.inifile)
-    if not os.path.isdir(args.outdir):
-        raise UsageError(f"the output folder {args.outdir} does not exist")
+    from evorobotpy import experiment
+    config, algorithm = experiment.configure(args.inifile, args.algo, args.outdir)
     print(f"Environment {config.adapt.environment} nreplications {args.replications} "
           f"maxmsteps {config.adapt.maxmsteps:g}m")
     if args.test:
-        importlib.import_module(algorithms.test_mode(algo_name)).run(config, args)
+        algorithm.replay(config, args)
         return 0
-    policy = problems.make_policy(config)
-    print(policy.describe())
     workers = config.adapt.workers if args.workers is None else args.workers
-    evaluator = evaluators.make_evaluator(config, policy, workers)
-    try:
+    with experiment.Experiment(config, algorithm, workers) as runs:
+        print(runs.policy.describe())
         for replication in range(args.replications):
-            seed = args.seed + replication
-            policy.reset(seed)
-            algorithms.make_run(algo_name, algo, policy, config, seed, args.outdir, evaluator).run()
-    finally:
-        evaluator.close()
+            runs.evolve(args.seed + replication, args.outdir)
     return 0
 
 

@@ -79,6 +79,8 @@ def select_competitors(profiles, count, first):
 class Coevo2:
     """The coevo2 run: its own generation loop, console lines, files and checkpoints."""
     name = "coevo2"
+    columns = tuple(CSV_COLUMNS[1:])   # of a statS row
+    bestsol = bestgsol = None          # co-evolution keeps populations, not a best network
 
     def __init__(self, policy, config, seed: int, outdir: str = ".", evaluator=None) -> None:
         check_config(config)

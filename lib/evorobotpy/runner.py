@@ -232,9 +232,14 @@ class Runner:
             files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
         print("save data", flush=True)
 
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The columns of a statS row."""
+        return ("steps", "bestfit", "bestgfit", *self.optimizer.stat_columns)
+
     def csv_columns(self) -> list:
         """The columns of statS<s>.csv: the generation, then those of statS<s>.npy."""
-        return ["generation", "steps", "bestfit", "bestgfit", *self.optimizer.stat_columns]
+        return ["generation", *self.columns]
 
     def save_snapshot(self) -> None:
         """Every saveeachg generations, the optimizer's snapshot arrays (OpenAI-ES: its
