@@ -308,6 +308,8 @@ def test_api_example_plugin_runs_under_es_py(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "oneplusone: seed 1" in result.stdout and " sigma " in result.stdout
     assert (tmp_path / "bestgS1.npy").exists() and (tmp_path / "centroidS1.npy").exists()
+    listing = run_es(["-a", "myoptimizers:OnePlusOne"], str(tmp_path))
+    assert listing.returncode == 0 and "[ADAPT] of algo = myoptimizers:OnePlusOne\n  growth " in listing.stdout
 
 
 def test_api_example_ppo_runs_outside_the_checkout(tmp_path):

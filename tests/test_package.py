@@ -85,7 +85,7 @@ def test_the_optimizer_interface_is_a_leaf():
             "'evorobotpy'))); print('net' in sys.modules, 'multiprocessing' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.splitlines() == [
-        "['evorobotpy', 'evorobotpy.interface', 'evorobotpy.optimizer', 'evorobotpy.seeding']",
+        "['evorobotpy', 'evorobotpy.interface', 'evorobotpy.optimizer', 'evorobotpy.options', 'evorobotpy.seeding']",
         "False False"]
 
 

@@ -57,6 +57,32 @@ PLUGIN = textwrap.dedent('''
             self.parent_fitness, self.sigma = float(state["parent_fitness"]), float(state["sigma"])
             self.rng.bit_generator.state = ast.literal_eval(str(state["rng"]))
 
+    from evorobotpy.optimizer import Option
+
+    class Tuned(OnePlusOne):
+        """OnePlusOne with its rule's two numbers as options of its own."""
+        name = "tuned"
+        options = (Option("growth", float, 1.5, "step-size factor after a success",
+                          check=lambda value: value > 1, requirement="must be greater than 1"),
+                   Option("shrinks", int, 4, "failures that undo one success"))
+
+        def tell(self, fitness):
+            growth, shrinks = self.config.adapt.growth, self.config.adapt.shrinks
+            success = fitness[0] >= self.parent_fitness
+            if success:
+                self.parent, self.parent_fitness = self.child, float(fitness[0])
+            self.sigma *= growth if success else growth ** (-1 / shrinks)
+            return {"parent": self.parent_fitness, "sigma": self.sigma}
+
+    class Clashing(OnePlusOne):
+        options = (Option("sampleSize", int, 3, "already an option of es.py"),)
+
+    class Mistyped(OnePlusOne):
+        options = (Option("growth", float, "fast", "not a number"),)
+
+    class NotOptions(OnePlusOne):
+        options = ("growth",)
+
     class NoTell:
         name = "notell"
         def ask(self, generation):
@@ -197,3 +223,88 @@ def test_resolve_gives_the_built_in_algorithms_by_name():
     assert co.make_run is coevo2.Coevo2 and co.replay is coevo2_replay.run
     with pytest.raises(UsageError, match="unknown algorithm 'Foo'"):
         resolve("Foo", "-a", "t.ini")
+
+
+def test_a_plugins_own_options_take_their_defaults_or_the_ini_values(tmp_path):
+    stats = {}
+    for name, extra in (("OnePlusOne", ""), ("Tuned", ""), ("Tuned", "growth = 2\nshrinks = 2\n")):
+        folder = tmp_path / f"{name}{len(extra)}"
+        folder.mkdir()
+        make_folder(str(folder))
+        write_ini(str(folder), INI.replace("OnePlusOne", name).replace("[POLICY]", extra + "[POLICY]"))
+        result = run_es(["-f", "test.ini", "-s", "2", "-w", "1"], str(folder))
+        assert result.returncode == 0, result.stderr
+        stats[name, extra] = (folder / "statS2.npy").read_bytes()
+    # the defaults are OnePlusOne's numbers: the same run; other values, another one
+    assert stats["Tuned", ""] == stats["OnePlusOne", ""] != stats["Tuned", "growth = 2\nshrinks = 2\n"]
+
+
+@pytest.mark.parametrize("line, message", [
+    ("growth = 1.0", "test.ini: [ADAPT] growth must be greater than 1"),
+    ("growth = fast", "test.ini: [ADAPT] growth = 'fast': expected a number"),
+    ("growth = nan", "test.ini: [ADAPT] growth = 'nan': expected a finite number"),
+    ("shrinks = 2.5", "test.ini: [ADAPT] shrinks = '2.5': expected an integer"),
+    ("growht = 2", "test.ini: unknown option [ADAPT] growht; did you mean growth?"),
+])
+def test_a_plugins_options_are_validated_as_the_toolkits_are(tmp_path, line, message):
+    make_folder(str(tmp_path))
+    write_ini(str(tmp_path), INI.replace("OnePlusOne", "Tuned").replace("[POLICY]", line + "\n[POLICY]"))
+    result = run_es(["-f", "test.ini", "-s", "1"], str(tmp_path))
+    assert result.returncode == 2 and result.stderr == f"es.py: error: {message}\n"
+
+
+def test_an_option_of_its_own_is_unknown_to_other_algorithms(tmp_path):
+    make_folder(str(tmp_path))
+    write_ini(str(tmp_path), INI.replace("[POLICY]", "growth = 2\n[POLICY]"))
+    result = run_es(["-f", "test.ini", "-s", "1"], str(tmp_path))
+    assert result.returncode == 2 and "test.ini: unknown option [ADAPT] growth" in result.stderr
+
+
+def test_es_py_dash_a_lists_the_options_of_a_plugin_as_it_lists_its_own(tmp_path):
+    make_folder(str(tmp_path))
+    listing = run_es(["-a", "myoptimizers:Tuned"], str(tmp_path))
+    assert listing.returncode == 0, listing.stderr
+    lines = listing.stdout.splitlines()
+    start = lines.index("[ADAPT] of algo = myoptimizers:Tuned")
+    assert lines[start + 1].split() == ["growth", "number", "1.5:", "step-size", "factor", "after", "a", "success"]
+    assert lines[start + 2].split()[:3] == ["shrinks", "integer", "4:"]
+    assert lines[start + 3].startswith("[TASK]")
+    assert "  sampleSize " in listing.stdout           # with the toolkit's own
+    plain = run_es([], str(tmp_path)).stdout
+    assert "es.py -a module:Class lists them" in plain
+    bad = run_es(["-a", "myoptimizers:Nope"], str(tmp_path))
+    assert bad.returncode == 2 and "myoptimizers has no Nope" in bad.stderr
+
+
+def test_a_checkpoint_records_a_plugins_options(tmp_path):
+    make_folder(str(tmp_path))
+    write_ini(str(tmp_path), INI.replace("OnePlusOne", "Tuned").replace("[POLICY]", "growth = 2\n[POLICY]"))
+    assert run_es(["-f", "test.ini", "-s", "1", "-w", "1"], str(tmp_path)).returncode == 0
+    write_ini(str(tmp_path), INI.replace("OnePlusOne", "Tuned").replace("maxmsteps = 0.004", "maxmsteps = 0.008"))
+    result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], str(tmp_path))
+    assert result.returncode == 2
+    assert "[ADAPT] growth = 2.0 there, 1.5 here" in result.stderr and "shrinks" not in result.stderr
+
+
+@pytest.mark.parametrize("name, words", [
+    ("Clashing", ["Clashing.options: sampleSize is already an option of the .ini file"]),
+    ("Mistyped", ["Mistyped.options: growth: default 'fast' is not of type float"]),
+    ("NotOptions", ["NotOptions.options: 'growth' is not an Option"]),
+])
+def test_a_plugins_declaration_of_its_options_is_checked(tmp_path, name, words):
+    make_folder(str(tmp_path))
+    result = run_es(["-f", "test.ini", "-s", "1", "-a", f"myoptimizers:{name}"], str(tmp_path))
+    assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
+    for word in words:
+        assert word in result.stderr
+
+
+def test_api_evolve_takes_a_plugins_options_as_keywords(tmp_path):
+    from evorobotpy import api
+    make_folder(str(tmp_path))
+    options = dict(maxmsteps=0.004, noiseStdDev=0.1, ntrials=2, nttrials=3, maxsteps=200, nhiddens=4)
+    run = api.evolve("CartPole-v1", seed=2, outdir=str(tmp_path), workers=1, algo="myoptimizers:Tuned",
+                     growth=2, shrinks=2, **options)
+    assert run.stats.shape[1] == 6
+    with pytest.raises(UsageError, match="unknown option growth"):
+        api.evolve("CartPole-v1", seed=2, outdir=str(tmp_path), growth=2, **options)

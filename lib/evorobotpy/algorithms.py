@@ -22,8 +22,9 @@ from typing import Any
 
 from evorobotpy import coevo2, coevo2_replay, replay
 from evorobotpy.cmaes import CMAES
+from evorobotpy.config import declaration_problem
 from evorobotpy.errors import UsageError
-from evorobotpy.interface import Option
+from evorobotpy.options import Option
 from evorobotpy.optimizer import missing_members
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Salimans
@@ -75,6 +76,9 @@ def resolve(name: str, label: str, ini_path: str) -> Algorithm:
     if missing:
         raise UsageError(f"{label} = {name}: not an optimizer (evorobotpy.optimizer.Optimizer): "
                          f"it lacks {', '.join(missing)}")
+    problem = declaration_problem(cls.options)
+    if problem:
+        raise UsageError(f"{label} = {name}: {cls.__qualname__}.options: {problem}")
     return Algorithm.ask_tell(name, cls)
 
 

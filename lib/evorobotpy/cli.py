@@ -9,7 +9,8 @@ Flags:
   -s SEED    random seed, default 1 (evolution needs a seed > 0)
   -n N       replications: seeds SEED, SEED+1, ..., SEED+N-1
   -a ALGO    algorithm, overrides [ADAPT] algo (Salimans, SSS, ssshc, CMAES, coevo2,
-             or module:Class for an optimizer of your own, doc/api.md)
+             or module:Class for an optimizer of your own, doc/api.md); alone, without
+             -f, lists the .ini options with that algorithm's own
   -t [FILE]  test: replay FILE (a bestgS/bestS/centroidS .npy), or a random policy;
              coevo2: -t P-<g>-<k>, p-<g>-<k>, m-<g>-<step> or c-<file>-<file> (doc/algorithms.md)
   -T [FILE]  as -t, showing the network's activations instead of the world
@@ -63,7 +64,7 @@ def parse_arguments(argv: list) -> "Arguments":
             setattr(args, name, None if value is None else int(value))
         except ValueError:
             raise UsageError(f"-{name[0]} expects an integer, got {value!r}") from None
-    if args.inifile is None:
+    if args.inifile is None and not (args.algo and len(argv) == 2):   # es.py -a ALGO lists options
         raise UsageError("no experiment given: use -f FILE.ini (see es.py -h)")
     if not args.test and args.seed <= 0:
         raise UsageError(f"evolution needs a seed greater than 0 (got -s {args.seed})")
@@ -81,7 +82,12 @@ def main(argv: list) -> int:
         return 0
     args = parse_arguments(argv)
     # imported here, not above: numpy comes with it, after run() has limited BLAS threads
-    from evorobotpy import experiment
+    from evorobotpy import algorithms, experiment
+    if args.inifile is None:      # es.py -a ALGO: the options, with the algorithm's own
+        algorithm = algorithms.resolve(args.algo, "-a", os.path.join(".", "es.ini"))
+        print(__doc__)
+        print(configuration.describe_options({algorithm.name: algorithm.options}))
+        return 0
     config, algorithm = experiment.configure(args.inifile, args.algo, args.outdir)
     print(f"Environment {config.adapt.environment} nreplications {args.replications} "
           f"maxmsteps {config.adapt.maxmsteps:g}m")

@@ -1,46 +1,21 @@
 """Reads an experiment's .ini file into one immutable, validated Config object.
 
 Every option has a type, a default and a one-line meaning; the table below is the
-single source of truth (doc/ and the tests read it too). Option names are
-case-insensitive, as in Python's configparser; unknown names are errors that suggest
-the closest valid one.
+single source of truth (doc/ and the tests read it too). An algorithm may add [ADAPT]
+options of its own (Algorithm.options: a user's optimizer declares them in its
+`options`), read and validated with the table's. Option names are case-insensitive, as
+in Python's configparser; unknown names are errors that suggest the closest valid one.
 """
 import configparser
 import dataclasses
 import difflib
 import math
 import os
+from collections.abc import Mapping, Sequence
 
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
-
-
-TYPE_NAMES = {int: "integer", float: "number", str: "text", bool: "0 or 1"}
-
-
-@dataclasses.dataclass(frozen=True)
-class Option:
-    name: str
-    type: type
-    default: object
-    help: str
-
-    @property
-    def type_name(self) -> str:
-        return TYPE_NAMES[self.type]
-
-    @property
-    def default_text(self) -> str:
-        """The default as the guide and es.py's help write it."""
-        if self.default is None:
-            return "required"
-        if self.default == "":
-            return "(empty)"
-        if self.type is float:
-            return f"{self.default:g}"
-        if self.type is bool:
-            return str(int(self.default))
-        return str(self.default)
+from evorobotpy.options import Option
 
 
 ADAPT_OPTIONS = [
@@ -99,15 +74,26 @@ POLICY_OPTIONS = [
 SECTIONS = {"ADAPT": ADAPT_OPTIONS, "POLICY": POLICY_OPTIONS}
 
 
-def describe_options() -> str:
-    """Every option of the .ini file with its type, default and meaning (es.py's help)."""
+def option_line(option: Option) -> str:
+    """An option as es.py's help lists it."""
+    return f"  {option.name:<18} {option.type_name:<7} {option.default_text:>9}: {option.help}"
+
+
+def describe_options(algorithms: Mapping[str, Sequence[Option]] | None = None) -> str:
+    """Every option of the .ini file with its type, default and meaning (es.py's help),
+    with the [ADAPT] options of the `algorithms` given ({name: options})."""
     lines = [".ini options (name, type, default: meaning); doc/es.md says more:"]
     for section, options in SECTIONS.items():
         lines.append(f"[{section}]")
-        lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
+        lines += [option_line(o) for o in options]
+    for name, options in (algorithms or {}).items():
+        lines.append(f"[ADAPT] of algo = {name}" + ("" if options else ": none of its own"))
+        lines += [option_line(o) for o in options]
+    if algorithms is None:
+        lines.append("[ADAPT] of algo = module:Class (an optimizer of your own): es.py -a module:Class lists them")
     for task, options in task_options().items():
         lines.append(f"[TASK] of {task}")
-        lines += [f"  {o.name:<18} {o.type_name:<7} {o.default_text:>9}: {o.help}" for o in options]
+        lines += [option_line(o) for o in options]
     lines.append("[TASK] of any other environment: none")
     return "\n".join(lines)
 
@@ -124,10 +110,6 @@ def task_option_rows(module) -> list:
     """An Er task module's TASK_OPTIONS table (none for ErDpole) as Option rows."""
     table = getattr(module, "TASK_OPTIONS", {})
     return [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
-
-
-def _attr(name):
-    return name.lower()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -150,6 +132,8 @@ class Config:
     adapt: Section
     policy: Section
     task: dict
+    # the algorithm's own [ADAPT] options (their values are in `adapt`): (name, default)
+    algorithm_options: tuple = ()
 
 
 def convert_value(option: Option, raw: str, path: str, section: str) -> object:
@@ -175,7 +159,8 @@ def convert_value(option: Option, raw: str, path: str, section: str) -> object:
     return value
 
 
-def _read_section(parser, section, options, path):
+def _read_section(parser: configparser.ConfigParser, section: str, options: Sequence[Option],
+                  path: str) -> dict:
     known = {o.name.lower(): o for o in options}
     values = {name: o.default for name, o in known.items()}
     if parser.has_section(section):
@@ -188,8 +173,9 @@ def _read_section(parser, section, options, path):
     return values
 
 
-def load(path: str) -> Config:
-    """Parse and validate `path`; raise UsageError with a one-line reason on bad input."""
+def read(path: str) -> configparser.ConfigParser:
+    """The .ini file at `path`, parsed but not yet validated; UsageError with a one-line
+    reason if it is missing, malformed or has an unknown section."""
     if not os.path.isfile(path):
         raise UsageError(f"the .ini file {path} does not exist")
     parser = configparser.ConfigParser(interpolation=None)
@@ -202,16 +188,33 @@ def load(path: str) -> Config:
             close = difflib.get_close_matches(section, list(SECTIONS) + ["TASK"], n=1)
             hint = f"; did you mean [{close[0]}]?" if close else ""
             raise UsageError(f"{path}: unknown section [{section}]{hint}")
-    return _from_parser(parser, path)
+    return parser
 
 
-def from_options(label: str = "options", **options) -> Config:
+def algo_of(source: configparser.ConfigParser | Mapping[str, object]) -> str:
+    """The [ADAPT] algo of a parsed .ini file, or of keyword options, before they are
+    validated (the algorithm says which options they may hold)."""
+    if isinstance(source, configparser.ConfigParser):
+        value = source.get("ADAPT", "algo", fallback=None)
+    else:
+        value = next((v for key, v in source.items() if key.lower() == "algo"), None)
+    return next(o.default for o in ADAPT_OPTIONS if o.name == "algo") if value is None else str(value).strip()
+
+
+def load(path: str, algorithm_options: Sequence[Option] = ()) -> Config:
+    """Parse and validate `path`, whose [ADAPT] section may also hold the
+    `algorithm_options` of its algorithm; UsageError with a one-line reason on bad input."""
+    return from_parser(read(path), path, algorithm_options)
+
+
+def from_options(label: str = "options", algorithm_options: Sequence[Option] = (), **options: object) -> Config:
     """A Config from keyword options, as if they were written in an .ini file: names of
-    [ADAPT] and [POLICY] options, in any case (`environment="CartPole-v1"`,
-    `maxmsteps=0.05`, `nhiddens=10`). Validated as .ini files are; `label` stands for
-    the file's name in the error messages."""
-    sections = {name: {} for name in SECTIONS}
-    known = {o.name.lower(): section for section, opts in SECTIONS.items() for o in opts}
+    [ADAPT] and [POLICY] options (and of the `algorithm_options` of its algorithm), in
+    any case (`environment="CartPole-v1"`, `maxmsteps=0.05`, `nhiddens=10`). Validated as
+    .ini files are; `label` stands for the file's name in the error messages."""
+    tables = {**SECTIONS, "ADAPT": [*ADAPT_OPTIONS, *algorithm_options]}
+    sections: dict[str, dict[str, str]] = {name: {} for name in SECTIONS}
+    known = {o.name.lower(): section for section, opts in tables.items() for o in opts}
     for key, value in options.items():
         if key.lower() not in known:
             close = difflib.get_close_matches(key.lower(), known, n=1, cutoff=0.6)
@@ -220,18 +223,50 @@ def from_options(label: str = "options", **options) -> Config:
         sections[known[key.lower()]][key] = str(value)
     parser = configparser.ConfigParser(interpolation=None)
     parser.read_dict(sections)
-    return _from_parser(parser, label)
+    return from_parser(parser, label, algorithm_options)
 
 
-def _from_parser(parser, path):
-    adapt = _read_section(parser, "ADAPT", ADAPT_OPTIONS, path)
+def from_parser(parser: configparser.ConfigParser, path: str, algorithm_options: Sequence[Option] = ()) -> Config:
+    """The validated Config of a parsed .ini file (`path` names it in error messages)."""
+    adapt = _read_section(parser, "ADAPT", [*ADAPT_OPTIONS, *algorithm_options], path)
     policy = _read_section(parser, "POLICY", POLICY_OPTIONS, path)
     if not adapt["environment"]:
         raise UsageError(f"{path}: [ADAPT] environment is missing (e.g. environment = CartPole-v1)")
     task = dict(parser.items("TASK")) if parser.has_section("TASK") else {}
-    config = Config(path, Section(adapt), Section(policy), task)
+    config = Config(path, Section(adapt), Section(policy), task,
+                    tuple((o.name, o.default) for o in algorithm_options))
     _validate(config)
+    for option in algorithm_options:   # the algorithm's own checks, after the toolkit's
+        value = adapt[option.name.lower()]
+        if option.check is not None and not option.check(value):
+            why = option.requirement or f"= {value!r} is not accepted"
+            raise UsageError(f"{path}: [ADAPT] {option.name} {why}")
     return config
+
+
+def declaration_problem(options: object) -> str | None:
+    """What is wrong with an algorithm's declaration of its own options (a sequence of
+    Option rows with new names, a type of int, float, str or bool and a default of that
+    type: an algorithm's option is never required), or None."""
+    if not isinstance(options, (tuple, list)):
+        return f"expected a tuple of Option rows, got {type(options).__name__}"
+    taken = {o.name.lower() for table in SECTIONS.values() for o in table}
+    for option in options:
+        if not isinstance(option, Option):
+            return f"{option!r} is not an Option (evorobotpy.optimizer.Option)"
+        if option.type not in (int, float, str, bool):
+            return f"{option.name}: type {option.type!r}; expected int, float, str or bool"
+        default, kind = option.default, option.type
+        if kind is bool:
+            fits = isinstance(default, bool)
+        else:   # an integer default is a number too; True and False are not
+            fits = isinstance(default, (int, float) if kind is float else kind) and not isinstance(default, bool)
+        if not fits:
+            return f"{option.name}: default {default!r} is not of type {kind.__name__}"
+        if option.name.lower() in taken:
+            return f"{option.name} is already an option of the .ini file; choose another name"
+        taken.add(option.name.lower())
+    return None
 
 
 def _validate(config):

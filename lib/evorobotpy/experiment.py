@@ -24,15 +24,21 @@ def configure(source: str | Mapping[str, Any], algo: str | None = None, outdir: 
     given, overrides [ADAPT] algo (as -a does). A user's module:Class is looked for
     beside the .ini file (beside `outdir` for keyword options). UsageError, one line, if
     anything cannot be had, `outdir` included."""
+    # the algorithm first: its own options are among those the experiment may set
     if isinstance(source, str):
-        config = configuration.load(source)
+        parser = configuration.read(source)
+        name, where = configuration.algo_of(parser), "[ADAPT] algo"
         ini_path = source
     else:
-        config = configuration.from_options(label, **source)
+        name, where = configuration.algo_of(source), "algo"
         ini_path = os.path.join(os.path.abspath(outdir), "evolve.ini")
-    name = algo or config.adapt.algo
-    where = "-a" if algo else ("[ADAPT] algo" if isinstance(source, str) else "algo")
+    if algo:
+        name, where = algo, "-a"
     algorithm = algorithms.resolve(name, where, ini_path)
+    if isinstance(source, str):
+        config = configuration.from_parser(parser, source, algorithm.options)
+    else:
+        config = configuration.from_options(label, algorithm.options, **source)
     if not os.path.isdir(outdir):
         raise UsageError(f"the output folder {outdir} does not exist")
     return config, algorithm

@@ -8,52 +8,20 @@ which there are two kinds:
   rebuilds from the run's seed and the generation, so only the centre travels.
 
 The runner asks either kind for a candidate's parameters and for whose episodes it
-plays, without knowing which algorithm made it. `Option` declares an .ini option, for
-the toolkit's own table (evorobotpy.config) and for a user's optimizer.
+plays, without knowing which algorithm made it. `Option` (evorobotpy.options) declares
+an .ini option of an optimizer's own.
 """
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from typing import Any, Protocol
 
 import numpy as np
 
 from evorobotpy import seeding
+from evorobotpy.options import Option
 
-OPTION_TYPE_NAMES = {int: "integer", float: "number", str: "text", bool: "0 or 1"}
-
-
-@dataclasses.dataclass(frozen=True)
-class Option:
-    """An .ini option: its name (any case in the file), type (int, float, str or bool),
-    default (None: required), one-line meaning and, optionally, a check of its value
-    (`check(value)` false refuses it, with `requirement` saying why, e.g. "must be
-    positive")."""
-    name: str
-    type: type
-    default: Any
-    help: str
-    check: Callable[[Any], bool] | None = None
-    requirement: str = ""
-
-    @property
-    def type_name(self) -> str:
-        return OPTION_TYPE_NAMES[self.type]
-
-    @property
-    def default_text(self) -> str:
-        """The default as the guide and es.py's help write it."""
-        if self.default is None:
-            return "required"
-        if self.default == "":
-            return "(empty)"
-        if self.type is float:
-            return f"{self.default:g}"
-        if self.type is bool:
-            return str(int(self.default))
-        return str(self.default)
-
+__all__ = ["Candidates", "MirroredPairs", "Option", "Rows", "perturbed"]
 
 def perturbed(center: np.ndarray, sigma: float, noise: np.ndarray, sign: float,
               out: np.ndarray | None = None) -> np.ndarray:

@@ -44,11 +44,19 @@ NEUTRAL_OPTIONS = {"workers", "backend", "ray_address", "saveeach", "saveeachg",
                    "import", "maxmsteps", "generations"}
 
 
+def option_defaults(config) -> dict:
+    """{section: {option: default}} of the options of `config`'s .ini file: the table's,
+    and its algorithm's own in [ADAPT]."""
+    defaults = {section: {o.name: o.default for o in options} for section, options in SECTIONS.items()}
+    defaults["ADAPT"].update(config.algorithm_options)
+    return defaults
+
+
 def options_of(config) -> dict:
     """{section: {option: value}} of the options that shape a run's numbers."""
-    record = {section: {o.name: getattr(config, section.lower()).values[o.name.lower()]
-                        for o in options if o.name.lower() not in NEUTRAL_OPTIONS}
-              for section, options in SECTIONS.items()}
+    record = {section: {name: getattr(config, section.lower()).values[name.lower()]
+                        for name in names if name.lower() not in NEUTRAL_OPTIONS}
+              for section, names in option_defaults(config).items()}
     record["TASK"] = dict(config.task)
     return record
 
@@ -65,7 +73,7 @@ def option_differences(ckpt: dict, config) -> list:
     if "options" not in ckpt:   # written before checkpoints recorded their options
         return []
     recorded, now = json.loads(str(ckpt["options"])), options_of(config)
-    defaults = {section: {o.name: o.default for o in options} for section, options in SECTIONS.items()}
+    defaults = option_defaults(config)
     defaults["TASK"] = {}
     differences = []
     for section, values in now.items():
