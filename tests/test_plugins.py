@@ -83,6 +83,74 @@ PLUGIN = textwrap.dedent('''
     class NotOptions(OnePlusOne):
         options = ("growth",)
 
+    from evorobotpy.optimizer import MirroredPairs
+
+    class PlainES(Optimizer):
+        """Mirrored pairs, which workers rebuild from the seed, and a plain gradient step."""
+        name = "plaines"
+
+        def __init__(self, center, config, seed):
+            super().__init__(center, config, seed)
+            self.theta = np.array(center, dtype=float)
+
+        def ask(self, generation):
+            self.asked = MirroredPairs.drawn(self.theta, 0.1, 3, self.seed, generation)
+            return self.asked
+
+        def tell(self, fitness):
+            self.theta += 0.01 * (fitness[0::2] - fitness[1::2]) @ self.asked.noise / len(fitness)
+            return {}
+
+        @property
+        def center(self):
+            return self.theta
+
+        def state(self):
+            return {"theta": self.theta}
+
+        def set_state(self, state):
+            self.theta = np.array(state["theta"])
+
+    class AsksAVector(OnePlusOne):
+        def ask(self, generation):
+            super().ask(generation)
+            return Ask(rows=self.child)
+
+    class AsksTooFew(OnePlusOne):
+        def ask(self, generation):
+            super().ask(generation)
+            return Ask(rows=self.child[None, 1:])
+
+    class AsksNan(OnePlusOne):
+        def ask(self, generation):
+            super().ask(generation)
+            rows = np.stack([self.child, self.child])
+            rows[1, 2] = np.nan
+            return Ask(rows=rows)
+
+    class AsksAnArray(OnePlusOne):
+        def ask(self, generation):
+            super().ask(generation)
+            return self.child[None, :]
+
+    class NestedState(OnePlusOne):
+        def state(self):
+            return {"parent": self.parent, "more": {"sigma": self.sigma}}
+
+    class ClashingState(OnePlusOne):
+        def state(self):
+            return {**super().state(), "steps": np.int64(3)}
+
+    class TellsArrays(OnePlusOne):
+        def tell(self, fitness):
+            super().tell(fitness)
+            return {"parent": np.float32(self.parent_fitness), "sigma": self.sigma}
+
+    class ForgetsAFigure(OnePlusOne):
+        def tell(self, fitness):
+            super().tell(fitness)
+            return {"parent": self.parent_fitness}
+
     class NoTell:
         name = "notell"
         def ask(self, generation):
@@ -308,3 +376,46 @@ def test_api_evolve_takes_a_plugins_options_as_keywords(tmp_path):
     assert run.stats.shape[1] == 6
     with pytest.raises(UsageError, match="unknown option growth"):
         api.evolve("CartPole-v1", seed=2, outdir=str(tmp_path), growth=2, **options)
+
+
+@pytest.mark.parametrize("name, words", [
+    ("AsksAVector", ["myoptimizers.AsksAVector.ask() returned Rows: its rows are float64 of shape (",
+                     "expected a 2-d numpy array"]),
+    ("AsksTooFew", ["myoptimizers.AsksTooFew.ask() returned Rows: its rows are float64 of shape (1, ",
+                    "parameters per row"]),
+    ("AsksNan", ["myoptimizers.AsksNan.ask() returned Rows: its row 1 holds values that are not finite"]),
+    ("AsksAnArray", ["myoptimizers.AsksAnArray.ask() returned an array of shape (1, ", "not candidates",
+                     "Rows("]),
+    ("NestedState", ["myoptimizers.NestedState.state(): 'more' is a dict", "numeric arrays and strings"]),
+    ("ClashingState", ["myoptimizers.ClashingState.state(): the name 'steps' is a name of the checkpoint's own"]),
+    ("TellsArrays", ["myoptimizers.TellsArrays.tell() returned", "float(x) for numpy values"]),
+    ("ForgetsAFigure", ["myoptimizers.ForgetsAFigure.tell() returned the figures ['parent']",
+                        "'sigma' (in summary"]),
+])
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_plugins_mistakes_are_one_line_that_names_it_never_the_advice_to_resume(tmp_path, name, words,
+                                                                                 workers):
+    if workers == 2 and not name.startswith("Asks"):
+        pytest.skip("the master's own mistakes: as with one worker")
+    make_folder(str(tmp_path))
+    result = run_es(["-f", "test.ini", "-s", "1", "-w", workers, "-a", f"myoptimizers:{name}"], str(tmp_path))
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("es.py: error: "), result.stderr
+    for word in words:
+        assert word in lines[0]
+    assert "resume" not in lines[0] and "worker" not in lines[0]
+
+
+def test_a_plugins_mirrored_pairs_are_rebuilt_by_the_workers_with_the_same_numbers(tmp_path):
+    outputs = {}
+    for workers in (1, 2):
+        folder = tmp_path / f"w{workers}"
+        folder.mkdir()
+        make_folder(str(folder))
+        result = run_es(["-f", "test.ini", "-s", "5", "-w", workers, "-a", "myoptimizers:PlainES"], str(folder))
+        assert result.returncode == 0, result.stderr
+        outputs[workers] = [(folder / name).read_bytes() for name in ("statS5.npy", "bestgS5.npy", "centroidS5.npy")]
+    assert outputs[1] == outputs[2]
+    stats = np.load(tmp_path / "w1" / "statS5.npy").reshape(-1, 6)
+    assert len(stats) >= 2 and np.all(np.isfinite(stats[:, 4]))    # the centre is evaluated

@@ -64,7 +64,7 @@ class Candidates(Protocol):
 def _vector_problem(what: str, vector: Any, nparams: int) -> str | None:
     array = np.asarray(vector)
     if array.dtype.kind not in "biuf" or array.shape != (nparams,):
-        return f"{what} of {array.dtype} and shape {array.shape}: expected {nparams} numbers"
+        return f"{what} is {array.dtype} of shape {array.shape}; expected {nparams} numbers"
     if not np.all(np.isfinite(array)):
         return f"{what} holds values that are not finite (nan or inf)"
     return None
@@ -93,13 +93,13 @@ class Rows:
         if not isinstance(rows, np.ndarray) or rows.dtype.kind not in "biuf" or rows.ndim != 2 \
                 or rows.shape[1] != nparams or len(rows) == 0:
             shape = f"{rows.dtype} of shape {rows.shape}" if isinstance(rows, np.ndarray) else type(rows).__name__
-            return (f"rows of {shape}: expected a 2-d numpy array of numbers, one candidate of "
+            return (f"its rows are {shape}; expected a 2-d numpy array of numbers, one candidate of "
                     f"{nparams} parameters per row, at least one row")
         if not np.all(np.isfinite(rows)):
             bad = int(np.flatnonzero(~np.all(np.isfinite(rows), axis=1))[0])
-            return f"row {bad} holds values that are not finite (nan or inf)"
+            return f"its row {bad} holds values that are not finite (nan or inf)"
         if self.center is not None:
-            return _vector_problem("a center", self.center, nparams)
+            return _vector_problem("its center", self.center, nparams)
         return None
 
 
@@ -152,10 +152,10 @@ class MirroredPairs:
 
     def invalid(self, nparams: int) -> str | None:
         if self.pairs < 1:
-            return f"{self.pairs} pairs: expected at least one"
+            return f"it has {self.pairs} pairs; expected at least one"
         if not (np.isfinite(self.sigma) and self.sigma > 0):
-            return f"sigma {self.sigma}: expected a positive number"
-        problem = _vector_problem("a center", self.center, nparams)
+            return f"its sigma is {self.sigma}; expected a positive number"
+        problem = _vector_problem("its center", self.center, nparams)
         if problem is None and self.noise is not None and np.shape(self.noise) != (self.pairs, nparams):
-            problem = f"noise of shape {np.shape(self.noise)}: expected ({self.pairs}, {nparams})"
+            problem = f"its noise has shape {np.shape(self.noise)}; expected ({self.pairs}, {nparams})"
         return problem

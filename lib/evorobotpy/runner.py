@@ -20,11 +20,70 @@ import time
 import numpy as np
 
 from evorobotpy import files, runs, seeding
+from evorobotpy.errors import UsageError
 from evorobotpy.evaluation import Context, Job, Result, SerialEvaluator
 from evorobotpy.interface import Candidates
 from evorobotpy.policy import Collect
 
 NO_FITNESS = -999999999.0
+CANDIDATE_MEMBERS = ("size", "center", "parameters", "episodes", "workers_rebuild", "invalid")
+
+
+# --- what an optimizer hands the runner, checked so that a mistake in a user's optimizer
+# is one line that names it (exit 2), before a worker or a checkpoint stumbles on it
+def method_name(optimizer: object, method: str) -> str:
+    cls = type(optimizer)
+    return f"{cls.__module__}.{cls.__qualname__}.{method}()"
+
+
+def checked_candidates(optimizer: object, ask: object, nparams: int) -> Candidates:
+    """`ask`, what optimizer.ask returned, if it is candidates for `nparams` parameters."""
+    if not all(hasattr(ask, member) for member in CANDIDATE_MEMBERS):
+        what = f"an array of shape {ask.shape}" if isinstance(ask, np.ndarray) else f"{type(ask).__name__}"
+        raise UsageError(f"{method_name(optimizer, 'ask')} returned {what}, not candidates: return "
+                         f"Rows(array of one candidate per row) or MirroredPairs (evorobotpy.optimizer)")
+    problem = ask.invalid(nparams)
+    if problem:
+        raise UsageError(f"{method_name(optimizer, 'ask')} returned {type(ask).__name__}: {problem}")
+    return ask
+
+
+def checked_figures(optimizer: object, figures: object, known: dict) -> dict:
+    """`figures`, what optimizer.tell returned, if its line and statS row can be made from
+    them and the `known` figures of the generation."""
+    if not isinstance(figures, dict) or not all(
+            isinstance(k, str) and isinstance(v, (int, float)) for k, v in figures.items()):
+        raise UsageError(f"{method_name(optimizer, 'tell')} returned {figures!r}: expected a dict of "
+                         f"figures for the console line, {{name: number}} (float(x) for numpy values)")
+    every = {**known, **figures, "gfit": 0.0}
+    missing = [c for c in optimizer.stat_columns if c not in every]
+    try:
+        optimizer.summary.format(**every)
+    except (KeyError, IndexError, ValueError) as err:
+        missing.append(f"{err} (in summary {optimizer.summary!r})")
+    if missing:
+        raise UsageError(f"{method_name(optimizer, 'tell')} returned the figures {sorted(figures)}, "
+                         f"but the line needs {', '.join(map(str, missing))}; the runner adds "
+                         f"{', '.join(sorted(known))} and gfit")
+    return figures
+
+
+def checked_state(optimizer: object, state: object, taken: dict) -> dict:
+    """`state`, what optimizer.state returned, if a checkpoint can hold it beside the
+    `taken` entries: names of its own, numeric arrays and strings."""
+    who = method_name(optimizer, "state")
+    if not isinstance(state, dict):
+        raise UsageError(f"{who} returned {type(state).__name__}: expected a dict of arrays")
+    for name, value in state.items():
+        if not isinstance(name, str) or name in taken:
+            raise UsageError(f"{who}: the name {name!r} is " + (
+                "a name of the checkpoint's own; choose another" if name in taken else "not a string"))
+        nested = isinstance(value, (dict, list, tuple, set))
+        if nested or np.asarray(value).dtype.kind not in "biufUS":
+            what = f"a {type(value).__name__}" if nested else f"an array of {np.asarray(value).dtype}"
+            raise UsageError(f"{who}: {name!r} is {what}; a checkpoint holds numeric arrays and strings "
+                             f"(np.array(text)), not objects")
+    return state
 
 
 class Runner:
@@ -95,7 +154,7 @@ class Runner:
     def generation(self) -> dict:
         """One generation: ask, evaluate, keep the best, queue the post-evaluation, tell."""
         t = self.generation_count
-        ask = self.optimizer.ask(t)
+        ask = checked_candidates(self.optimizer, self.optimizer.ask(t), self.policy.nparams)
         self.policy.update_normalization()     # from all the statistics so far
         normvector = self.policy.normvector.copy() if self.policy.normalize else None
         self.evaluator.set_context(Context(normvector, ask if ask.workers_rebuild else None))
@@ -112,7 +171,7 @@ class Runner:
             self.consider_best(centroid, ask.center)
         self.post_evaluate(ask.center if centroid > fitness[best] else ask.parameters(best, out=candidate))
         figures = dict(centroid=centroid, bestsam=float(fitness[best]), avg=float(fitness.mean()))
-        figures.update(self.optimizer.tell(fitness))
+        figures.update(checked_figures(self.optimizer, self.optimizer.tell(fitness), figures))
         if self.optimizer.center is not None:
             self.policy.set_params(self.optimizer.center)
         self.save_snapshot()
@@ -262,8 +321,8 @@ class Runner:
     def save_checkpoint(self) -> None:
         empty = np.zeros(0)
         t, params, figures = self.pending or (0, None, {})
-        files.save_npz(
-            self.checkpoint_path(), algorithm=np.array(self.optimizer.name),
+        entries = dict(
+            algorithm=np.array(self.optimizer.name),
             options=runs.recorded_options(self.config),
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
             steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
@@ -274,7 +333,9 @@ class Runner:
             last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
             pending_generation=np.int64(t), pending_figures=np.array(json.dumps(figures)),
             pending_params=empty if params is None else params,
-            **self.policy.normalization_state(), **self.optimizer.state())
+            **self.policy.normalization_state())
+        entries.update(checked_state(self.optimizer, self.optimizer.state(), entries))
+        files.save_npz(self.checkpoint_path(), **entries)
 
     def resume(self) -> bool:
         """Continue from this seed's checkpoint if it holds an unfinished run."""
