@@ -65,3 +65,14 @@ def test_sss_generation_best_is_the_real_maximum(tmp_path):
     for i in range(3):                                   # better half kept, worse half replaced
         assert np.array_equal(algo.optimizer.population[order[i]], before[order[i]])
         assert not np.array_equal(algo.optimizer.population[order[3 + i]], before[order[3 + i]])
+
+
+def test_every_algorithm_runs_on_the_one_generation_loop():
+    """The bookkeeping of a run is written once (evorobotpy.runs.Run): each algorithm's run
+    supplies its generations, files and state, never a loop, checkpoint or resume of its own."""
+    from evorobotpy import algorithms, runs
+    bookkeeping = ("run", "loop", "save", "save_checkpoint", "resume", "record", "fold", "runtime")
+    for name, algorithm in algorithms.BUILT_IN.items():
+        run_class = getattr(algorithm.make_run, "func", algorithm.make_run)
+        assert issubclass(run_class, runs.Run), name
+        assert [m for m in bookkeeping if m in vars(run_class)] == [], name

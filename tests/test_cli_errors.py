@@ -103,25 +103,25 @@ def test_resuming_with_other_options_names_them(workdir):
 def test_an_option_the_checkpoint_does_not_record_counts_as_its_default(workdir):
     """A checkpoint written before an option existed: the option had its default then."""
     import json
-    from evorobotpy import runs
+    from evorobotpy import checkpoints
     from evorobotpy.config import from_options
     config = from_options(environment="CartPole-v1", nhiddens=3)
-    record = runs.options_of(config)
+    record = checkpoints.options_of(config)
     del record["ADAPT"]["pairsameenv"]
     ckpt = {"options": np.array(json.dumps(record))}
-    assert runs.option_differences(ckpt, config) == []
-    assert runs.option_differences(ckpt, from_options(environment="CartPole-v1", nhiddens=3,
-                                                      pairsameenv=0)) == [
+    assert checkpoints.option_differences(ckpt, config) == []
+    assert checkpoints.option_differences(ckpt, from_options(environment="CartPole-v1", nhiddens=3,
+                                                             pairsameenv=0)) == [
         "[ADAPT] pairsameenv = 1 there, 0 here"]
-    assert runs.option_differences({}, from_options(environment="Acrobot-v1")) == []   # no record
+    assert checkpoints.option_differences({}, from_options(environment="Acrobot-v1")) == []   # no record
 
 
 def test_the_options_left_out_of_the_record_are_options():
     """A misspelt name in NEUTRAL_OPTIONS would leave that option checked by mistake."""
-    from evorobotpy import runs
+    from evorobotpy import checkpoints
     from evorobotpy.config import SECTIONS
     names = {o.name.lower() for options in SECTIONS.values() for o in options}
-    assert runs.NEUTRAL_OPTIONS <= names, runs.NEUTRAL_OPTIONS - names
+    assert checkpoints.NEUTRAL_OPTIONS <= names, checkpoints.NEUTRAL_OPTIONS - names
 
 
 DISCRIM = """[ADAPT]

@@ -59,7 +59,7 @@ def run_generations(outdir, normposteval, generations=6):
     runner.generation_count = 0
     for _ in range(generations):
         runner.run_one_generation()
-    runner.flush()
+    runner.finish()
     return policy
 
 

@@ -2,16 +2,18 @@
 
 The modules, each with one job:
 
-    config       the .ini file read into one validated Config
+    config, options  the .ini file read into one validated Config; an option's declaration
     problems     environment name -> a Policy (network + environment) that runs episodes
     policy       the policies of Gymnasium, PyBullet and Er problems
-    evaluation   jobs, results and the serial / process evaluators
+    evaluation   jobs, results, the Evaluator protocol and the serial / process evaluators
     evaluators   make_evaluator: serial, processes or Ray
-    optimizer    the ask/tell interface of the optimizers; runner the loop around them
+    optimizer    the ask/tell interface of the optimizers, over interface's plain types
+    runs         Run: the one generation loop (files, run time, evaluation, checkpoint,
+                 resume, stop on request, console lines); checkpoints reads and checks them
+    runner       the run of an ask/tell optimizer; coevo2 co-evolution of predators and prey
     salimans, sss, cmaes           the optimizers; openai_es the OpenAI-ES update
-    coevo2       co-evolution of predators and prey, with its own loop
-    algorithms   algorithm name (or module:Class) -> the run es.py starts
-    runs         what both loops share: checkpoint reading, progress lines
+    algorithms   algorithm name (or module:Class) -> its Algorithm: run, replay, options
+    experiment   the set-up es.py and api.evolve share: Config, Algorithm, policy, runs
     replay, coevo2_replay          test mode (es.py -t)
     seeding, files, errors         random streams, atomic files, one-line user errors
     renderworld, display, plotting drawing the robot worlds, plots

@@ -36,8 +36,8 @@ def evolve(environment: str, seed: int = 1, outdir: str = ".", workers: int = 1,
     stops the run at the end of a generation, files written, raising
     errors.StoppedOnRequest; calling evolve again with the same arguments resumes it."""
     config, algorithm = experiment.configure(dict(environment=environment, **options), outdir=outdir)
-    with experiment.Experiment(config, algorithm, workers) as runs:
-        run = runs.evolve(seed, outdir)
+    with experiment.Experiment(config, algorithm, workers) as session:
+        run = session.evolve(seed, outdir)
     columns = tuple(run.columns)
     return Evolution(np.asarray(run.stats, dtype=np.float64).reshape(-1, len(columns)),
                      run.bestgsol, run.bestsol, outdir, columns)

@@ -95,10 +95,10 @@ def main(argv: list) -> int:
         algorithm.replay(config, args)
         return 0
     workers = config.adapt.workers if args.workers is None else args.workers
-    with experiment.Experiment(config, algorithm, workers) as runs:
-        print(runs.policy.describe())
+    with experiment.Experiment(config, algorithm, workers) as session:
+        print(session.policy.describe())
         for replication in range(args.replications):
-            runs.evolve(args.seed + replication, args.outdir)
+            session.evolve(args.seed + replication, args.outdir)
     return 0
 
 

@@ -21,17 +21,20 @@ All random numbers come from the run seed and a key (seeding.py), so a seed give
 run, whatever the number of workers or where the run was resumed. Every match is played
 with the same episode seed, so F is a function of the two networks.
 """
-import json
+from __future__ import annotations
+
 import math
-import os
 import sys
-import time
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
-from evorobotpy import files, openai_es, runs, seeding
+from evorobotpy import files, openai_es, seeding
+from evorobotpy.config import Config
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Context, Job, SerialEvaluator
+from evorobotpy.evaluation import Evaluator, Job
+from evorobotpy.runs import Run, RunPolicy
 
 PREDATORS, PREY = 0, 1
 SIDE_NAMES = ("predators", "prey")
@@ -76,31 +79,28 @@ def select_competitors(profiles, count, first):
     return chosen
 
 
-class Coevo2:
-    """The coevo2 run: its own generation loop, console lines, files and checkpoints."""
+class Coevo2(Run):
+    """The coevo2 run: its generations, console lines, files and checkpoint entries on the
+    one generation loop of evorobotpy.runs. Co-evolution keeps two populations, not a
+    best network."""
     name = "coevo2"
     columns = tuple(CSV_COLUMNS[1:])   # of a statS row
-    bestsol = bestgsol = None          # co-evolution keeps populations, not a best network
+    budget_options = "generations or maxmsteps"
 
-    def __init__(self, policy, config, seed: int, outdir: str = ".", evaluator=None) -> None:
+    def __init__(self, policy: RunPolicy, config: Config, seed: int, outdir: str = ".",
+                 evaluator: Evaluator | None = None) -> None:
         check_config(config)
+        super().__init__(policy, config, seed, outdir, evaluator)
         a = config.adapt
-        self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
-        self.evaluator = evaluator or SerialEvaluator(policy)
-        self.budget = int(round(a.maxmsteps * 1e6))
         self.popsize, self.selsize = a.popsize, a.selsize
         self.iterations, self.generations = a.esiterations, a.generations
         self.n = policy.nparams // 2
         self.pairs = a.samplesize if a.samplesize > 0 else 4 + int(math.floor(3 * math.log(self.n)))
         self.sigma = a.noisestddev
         self.match_seed = match_seed(seed)
-        self.generation_count, self.steps, self.stats = 0, 0, []
-        self.elapsed_before = 0.0   # run time spent before the last resume
-        self.started = time.time()  # reset when the generation loop starts
-        self.last, self.reported = {}, 0   # figures and number of the last reported generation
 
     # --- state -----------------------------------------------------------------------
-    def start(self):
+    def start(self) -> None:
         """Two random populations, zero Adam moments, and the matrix of all their matches."""
         P, n, policy = self.popsize, self.n, self.policy
         self.genomes = np.empty((2 * P, n))     # rows 0..P-1 predators, P..2P-1 prey
@@ -114,29 +114,15 @@ class Coevo2:
         self.adam_t = np.zeros(2 * P, dtype=np.int64)
         size = P + self.selsize
         self.F = np.zeros((size, size))
-        self.begin_generation()
+        self.begin_generation()     # no normalisation: coevo2 refuses normalize = 1
         self.F[:P, :P] = self.play(PREDATORS, self.population(PREDATORS), self.population(PREY))
         self.save_snapshot(0)
 
-    def begin_generation(self):
-        """Normalisation from all statistics so far (none: coevo2 refuses normalize = 1)."""
-        self.policy.update_normalization()
-        self.evaluator.set_context(Context())
-
-    def evaluate_jobs(self, jobs):
-        """Fitness of each job, in order; counts the steps."""
-        fitness = np.empty(len(jobs))
-        for i, result in enumerate(self.evaluator.run(jobs)):
-            self.steps += result.steps
-            self.policy.absorb_stats(result.norm_stats)
-            fitness[i] = result.fitness
-        return fitness
-
-    def state(self):
+    def state_entries(self, taken: Mapping[str, Any]) -> dict:
         return {"genomes": self.genomes, "adam_m": self.m, "adam_v": self.v,
                 "adam_t": self.adam_t, "fitness_matrix": self.F}
 
-    def set_state(self, ckpt):
+    def restore(self, ckpt: Mapping[str, Any]) -> None:
         shape = (2 * self.popsize, self.n)
         if ckpt["genomes"].shape != shape or ckpt["fitness_matrix"].shape[0] != self.popsize + self.selsize:
             raise UsageError(f"the checkpoint {self.checkpoint_path()} holds populations of another "
@@ -163,9 +149,9 @@ class Coevo2:
         """Result of each player (a genotype half of `side`) against each opponent, from
         the players' point of view: a len(players) x len(opponents) matrix."""
         if side == PREDATORS:
-            return self.evaluate_jobs(match_jobs(self.match_seed, players, opponents)).reshape(
+            return self.evaluate(match_jobs(self.match_seed, players, opponents)).reshape(
                 len(players), len(opponents))
-        F = self.evaluate_jobs(match_jobs(self.match_seed, opponents, players)).reshape(
+        F = self.evaluate(match_jobs(self.match_seed, opponents, players)).reshape(
             len(opponents), len(players))
         return 1.0 - F.T
 
@@ -196,11 +182,11 @@ class Coevo2:
         return dict(side=side, popfit=popfit, local=local, accepted=accepted, gain=gain,
                     weights=weights)
 
-    def report(self, t, figures):
+    def report(self, t: int, figures: dict) -> tuple[list, str]:
         """(stat row, console line) of generation t."""
         s = figures
         row = [self.steps, s["side"], s["popfit"], s["local"], s["accepted"], s["gain"], s["weights"]]
-        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(s)}"
+        return row, f"{self.progress(t)} {self.summary(s)}"
 
     def select_competitors(self, side, rng):
         """Diverse opponents: each opponent's profile is its results against the residents."""
@@ -265,87 +251,38 @@ class Coevo2:
         return len(accepted), gain / len(trained)
 
     # --- the run ---------------------------------------------------------------------
-    def header(self):
+    def header(self) -> str:
         a = self.config.adapt
         return (f"coevo2: seed {self.seed} popsize {self.popsize} selsize {self.selsize} "
                 f"esiterations {self.iterations} generations {self.generations} maxmsteps "
                 f"{a.maxmsteps:g} batchSize {self.pairs} stepsize {a.stepsize:g} noiseStdDev "
                 f"{self.sigma:g} wdecay {a.wdecay} nparams {self.n} per population")
 
-    def summary(self, s):
+    def summary(self, s: dict) -> str:
         return (f"{SIDE_NAMES[s['side']]} popfit {s['popfit']:.4f} {1 - s['popfit']:.4f} "
                 f"local {s['local']:+.4f} accepted {s['accepted']}/{self.selsize} "
                 f"global {s['gain']:+.4f} weights {s['weights']:.4f}")
 
-    def finished(self):
+    def finished(self) -> bool:
         return self.steps >= self.budget or self.generation_count >= self.generations
 
-    def path(self, name):
-        return os.path.join(self.outdir, name.format(s=self.seed))
-
-    def run(self):
-        """The whole run (resumed from its checkpoint if there is one)."""
-        if not self.resume():
-            self.start()
-        print(self.header())
-        runs.generations(self, self.advance)
-
-    def advance(self):
+    def advance(self) -> None:
         """One generation, its console line and its row."""
         self.generation_count += 1
         figures = self.generation()
         row, line = self.report(self.generation_count, figures)
-        self.last, self.reported = figures, self.generation_count
-        self.stats.append(row)
-        print(line, flush=True)
-
-    def runtime(self):
-        return self.elapsed_before + time.time() - self.started
+        self.record(self.generation_count, figures, row, line)
 
     # --- checkpoints -------------------------------------------------------------------
-    def checkpoint_path(self):
-        return self.path("checkpointS{s}.npz")
-
-    def save_checkpoint(self):
-        files.save_npz(
-            self.checkpoint_path(), algorithm=np.array(self.name),
-            options=runs.recorded_options(self.config),
-            nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
-            steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
-            stats=np.asarray(self.stats, dtype=np.float64), last=np.array(json.dumps(self.last)),
-            reported=np.int64(self.reported), **self.state())
-
-    def resume(self):
-        """Continue from this seed's checkpoint unless the run there is complete (it used
-        its steps or did all its generations)."""
-        path = self.checkpoint_path()
-        ckpt = runs.read(path)
-        if ckpt is None:
-            return False
-        try:
-            if int(ckpt["steps"]) >= self.budget or int(ckpt["generation"]) >= self.generations:
-                print(runs.restarting(self.seed, path, "generations or maxmsteps"))
-                return False
-            runs.check_origin(ckpt, path, self.name, self.policy.nparams)
-            runs.check_options(ckpt, path, self.config)
-            self.generation_count = int(ckpt["generation"])
-            self.steps = int(ckpt["steps"])
-            self.elapsed_before = float(ckpt["runtime"])
-            self.stats = [row for row in ckpt["stats"]]
-            self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
-            self.set_state(ckpt)
-        except KeyError as err:
-            raise runs.missing_entry(path, err) from None
-        print(runs.resuming(self.seed, self.generation_count, path))
-        return True
+    def complete(self, ckpt: Mapping[str, Any]) -> bool:
+        """It used its steps or did all its generations."""
+        return int(ckpt["steps"]) >= self.budget or int(ckpt["generation"]) >= self.generations
 
     # --- files -------------------------------------------------------------------------
-    def save(self):
-        """The last generation's snapshot, with its Adam moments, and the console lines'
-        figures as a table (statS<s>.csv)."""
+    def write_files(self) -> None:
+        """The last generation's snapshot, with its Adam moments (the console lines'
+        figures go to statS<s>.csv, as every run's)."""
         self.save_snapshot(self.generation_count, moments=True)
-        files.save_csv(self.path("statS{s}.csv"), CSV_COLUMNS, [[g + 1, *row] for g, row in enumerate(self.stats)])
-        print("save data", flush=True)
 
     def save_snapshot(self, g, moments=None):
         """S<s>G<g>.npy (2 popsize x n: predators then prey), S<s>FitG<g>.npy (F) and, every

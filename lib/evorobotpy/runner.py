@@ -1,6 +1,6 @@
-"""The generation loop of es.py around an ask/tell optimizer (evorobotpy.optimizer):
-evaluation, post-evaluation, best/bestg bookkeeping, console lines, output files,
-checkpoints and resuming.
+"""The run of an ask/tell optimizer (evorobotpy.optimizer): its generations on the one
+generation loop of evorobotpy.runs, with post-evaluation, best/bestg bookkeeping,
+console lines and output files.
 
 A generation: ask the optimizer for its candidates, evaluate them (and the centre, with
 evalCenter = 1) each on its own episodes, keep the best, queue for post-evaluation the
@@ -13,17 +13,21 @@ before generation t+1's results are folded, so its row holds what it would hold 
 post-evaluation run at once, but for one thing: a normalising network is post-evaluated
 under generation t+1's normalisation vector (doc/parallel.md).
 """
+from __future__ import annotations
+
 import json
-import os
-import time
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
-from evorobotpy import files, runs, seeding
+from evorobotpy import files, seeding
+from evorobotpy.config import Config
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Context, Job, Result, SerialEvaluator
+from evorobotpy.evaluation import Evaluator, Job
 from evorobotpy.interface import Candidates
 from evorobotpy.policy import Collect
+from evorobotpy.runs import Run, RunPolicy
 
 NO_FITNESS = -999999999.0
 CANDIDATE_MEMBERS = ("size", "center", "parameters", "episodes", "workers_rebuild", "invalid")
@@ -86,27 +90,34 @@ def checked_state(optimizer: object, state: object, taken: dict) -> dict:
     return state
 
 
-class Runner:
-    def __init__(self, optimizer_class, policy, config, seed: int, outdir: str = ".",
-                 evaluator=None) -> None:
-        self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
-        self.evaluator = evaluator or SerialEvaluator(policy)
-        self.budget = int(round(config.adapt.maxmsteps * 1e6))
+class Runner(Run):
+    """The run of one replication with an optimizer of the class `optimizer_class`
+    (built here from the policy's current parameters: call policy.reset(seed) first,
+    as es.py does, for es.py's run)."""
+
+    def __init__(self, optimizer_class: type, policy: RunPolicy, config: Config, seed: int,
+                 outdir: str = ".", evaluator: Evaluator | None = None) -> None:
+        super().__init__(policy, config, seed, outdir, evaluator)
         self.optimizer = optimizer_class(policy.params.copy(), config, seed)
-        self.generation_count = 0
-        self.steps = 0
         self.bestfit, self.bestsol = NO_FITNESS, None
         self.bestgfit, self.bestgsol = NO_FITNESS, None
-        self.stats = []
-        self.elapsed_before = 0.0   # run time spent before the last resume
-        self.started = time.time()  # reset when the generation loop starts
-        self.queued = None          # the candidate queued by this generation's post_evaluate
-        self.pending = None         # (generation, candidate or None, figures) awaiting its report
-        self.last, self.reported = {}, 0   # figures and number of the last reported generation
-        self.last_line = ""
+        # (generation, candidate to post-evaluate or None, figures): a generation awaiting its line
+        self.pending: tuple[int, np.ndarray | None, dict] | None = None
+
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        return self.optimizer.name
+
+    @property
+    def columns(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The columns of a statS row."""
+        return ("steps", "bestfit", "bestgfit", *self.optimizer.stat_columns)
+
+    def header(self) -> str:
+        return self.optimizer.header()
 
     # --- evaluation --------------------------------------------------------------------
-    def evaluate_jobs(self, jobs: list) -> np.ndarray:
+    def evaluate(self, jobs: list) -> np.ndarray:
         """Fitness of each job, in order; counts steps and gathers normalisation statistics.
         A post-evaluation still pending runs first, with these jobs."""
         waiting = self.pending is not None and self.pending[1] is not None
@@ -117,15 +128,7 @@ class Runner:
             self.fold(results[0])
             self.finish_pending(results[0].fitness)
             results = results[1:]
-        fitness = np.empty(len(results))
-        for i, result in enumerate(results):
-            fitness[i] = self.fold(result)
-        return fitness
-
-    def fold(self, result: Result) -> float:
-        self.steps += result.steps
-        self.policy.absorb_stats(result.norm_stats)
-        return result.fitness
+        return self.folded(results)
 
     def episode_seed(self, t: int, index: int) -> int:
         """Episodes of candidate (or antithetic pair) `index` in generation t."""
@@ -151,14 +154,13 @@ class Runner:
                             collect=collect))
         return jobs
 
-    def generation(self) -> dict:
-        """One generation: ask, evaluate, keep the best, queue the post-evaluation, tell."""
+    def generation(self) -> tuple[dict, np.ndarray | None]:
+        """One generation: ask, evaluate, keep the best, tell. Returns its figures and the
+        candidate to post-evaluate (None without post-evaluation episodes)."""
         t = self.generation_count
         ask = checked_candidates(self.optimizer, self.optimizer.ask(t), self.policy.nparams)
-        self.policy.update_normalization()     # from all the statistics so far
-        normvector = self.policy.normvector.copy() if self.policy.normalize else None
-        self.evaluator.set_context(Context(normvector, ask if ask.workers_rebuild else None))
-        results = self.evaluate_jobs(self.jobs(ask, t))
+        self.begin_generation(ask if ask.workers_rebuild else None)  # type: ignore[arg-type]
+        results = self.evaluate(self.jobs(ask, t))
         fitness = results[:ask.size]
         candidate = np.empty(self.policy.nparams)
         for i in range(ask.size):
@@ -169,20 +171,21 @@ class Runner:
         if len(results) > ask.size:
             centroid = results[ask.size]
             self.consider_best(centroid, ask.center)
-        self.post_evaluate(ask.center if centroid > fitness[best] else ask.parameters(best, out=candidate))
+        queued = self.post_evaluation_candidate(
+            ask.center if centroid > fitness[best] else ask.parameters(best, out=candidate))
         figures = dict(centroid=centroid, bestsam=float(fitness[best]), avg=float(fitness.mean()))
         figures.update(checked_figures(self.optimizer, self.optimizer.tell(fitness), figures))
         if self.optimizer.center is not None:
             self.policy.set_params(self.optimizer.center)
         self.save_snapshot()
-        return figures
+        return figures, queued
 
     # --- post-evaluation ---------------------------------------------------------------
-    def post_evaluate(self, params: np.ndarray) -> None:
-        """Queue `params` for post-evaluation on nttrials fixed episodes (seed + 100000,
-        the same every generation); it runs with the next generation's jobs."""
-        if self.policy.nttrials > 0:
-            self.queued = np.array(params, dtype=np.float64)
+    def post_evaluation_candidate(self, params: np.ndarray) -> np.ndarray | None:
+        """A copy of `params` to post-evaluate on nttrials fixed episodes (seed + 100000,
+        the same every generation), which run with the next generation's jobs; None
+        without post-evaluation episodes."""
+        return np.array(params, dtype=np.float64) if self.policy.nttrials > 0 else None
 
     def post_evaluation_job(self, params: np.ndarray) -> Job:
         collect = Collect.ALL if self.config.adapt.normposteval else Collect.SAMPLED
@@ -190,16 +193,15 @@ class Runner:
 
     def finish_pending(self, gfit: float = float("nan")) -> None:
         """The pending generation's report, now that its post-evaluated fitness is known."""
+        assert self.pending is not None
         t, params, figures = self.pending
         self.pending = None
         if params is not None:
             self.consider_bestg(gfit, params)
         row, line = self.report(t, figures, gfit)
-        self.last, self.reported, self.last_line = figures, t, line
-        self.stats.append(row)
-        print(line, flush=True)
+        self.record(t, figures, row, line)
 
-    def flush(self) -> None:
+    def finish(self) -> None:
         """Run a pending post-evaluation on its own (at the end of a run)."""
         if self.pending is not None and self.pending[1] is not None:
             result = self.evaluator.run([self.post_evaluation_job(self.pending[1])])[0]
@@ -220,13 +222,13 @@ class Runner:
             self.bestgsol = self.policy.genotype()
 
     # --- console lines and rows ---------------------------------------------------------
-    def report(self, t: int, figures: dict, gfit: float) -> tuple:
+    def report(self, t: int, figures: dict, gfit: float) -> tuple[list, str]:
         """(stat row, console line) of generation t; gfit is its post-evaluated fitness."""
         figures["gfit"] = float(gfit)
         row = [self.steps, self.bestfit, self.bestgfit] + [figures[c] for c in self.optimizer.stat_columns]
-        return row, f"{runs.progress(self.seed, self.steps, self.budget, t)} {self.summary(row, figures)}"
+        return row, f"{self.progress(t)} {self.summary(row, figures)}"
 
-    def summary(self, row, figures: dict) -> str:
+    def summary(self, row: list, figures: dict) -> str:
         """The figures of a console line, from the generation's stat row and figures."""
         return f"bestfit {row[1]:.2f} bestgfit {row[2]:.2f} " + self.optimizer.summary.format(**figures)
 
@@ -237,68 +239,39 @@ class Runner:
         row = self.stats[-1]
         steps = int(row[0])
         if self.optimizer.fit_head == "progress":
-            head = runs.progress(self.seed, steps, self.budget, self.reported)
+            head = self.progress(self.reported, steps)
         else:
             head = f"Seed {self.seed} gen {self.reported} eval {steps}"
         return f"{head} {self.summary(row, self.last)} runtime {self.runtime():.2f}"
 
     # --- the run ---------------------------------------------------------------------
-    def path(self, name: str) -> str:
-        return os.path.join(self.outdir, name.format(s=self.seed))
-
     def advance(self) -> None:
         """One generation; its report waits for its post-evaluation, if it queued one."""
         self.generation_count += 1
-        self.queued = None
-        figures = self.generation()
-        self.pending = (self.generation_count, self.queued, figures)
-        self.queued = None
-        if self.pending[1] is None:
+        figures, queued = self.generation()
+        self.pending = (self.generation_count, queued, figures)
+        if queued is None:
             self.finish_pending()
 
     def run_one_generation(self) -> tuple:
-        """advance() and flush(): the generation's (row, line), for tests and benchmarks."""
+        """advance() and finish(): the generation's (row, line), for tests and benchmarks."""
         self.advance()
-        self.flush()
+        self.finish()
         return self.stats[-1], self.last_line
 
-    def finished(self) -> bool:
-        return self.steps >= self.budget
-
-    def run(self) -> None:
-        """The whole run (resumed from its checkpoint if there is one)."""
-        self.resume()
-        print(self.optimizer.header())
-        runs.generations(self, self.advance, before_end=self.flush)
-
-    def runtime(self) -> float:
-        return self.elapsed_before + time.time() - self.started
-
     # --- files -------------------------------------------------------------------------
-    def save(self) -> None:
+    def write_files(self) -> None:
         """The output files of the original toolkit, each written atomically."""
         if self.bestsol is not None:
             files.save_npy(self.path("bestS{s}.npy"), self.bestsol)
         if self.bestgsol is not None:
             files.save_npy(self.path("bestgS{s}.npy"), self.bestgsol)
         files.save_npy(self.path("statS{s}.npy"), np.asarray(self.stats, dtype=np.float64).ravel())
-        files.save_csv(self.path("statS{s}.csv"), self.csv_columns(),
-                       [[g + 1, *row] for g, row in enumerate(self.stats)])
         if self.optimizer.center is not None:
             self.policy.set_params(self.optimizer.center)
             files.save_npy(self.path("centroidS{s}.npy"), self.policy.genotype())
         if self.reported:
             files.save_text(self.path("S{s}.fit"), self.fit_line() + "\n")
-        print("save data", flush=True)
-
-    @property
-    def columns(self) -> tuple[str, ...]:
-        """The columns of a statS row."""
-        return ("steps", "bestfit", "bestgfit", *self.optimizer.stat_columns)
-
-    def csv_columns(self) -> list:
-        """The columns of statS<s>.csv: the generation, then those of statS<s>.npy."""
-        return ["generation", *self.columns]
 
     def save_snapshot(self) -> None:
         """Every saveeachg generations, the optimizer's snapshot arrays (OpenAI-ES: its
@@ -315,57 +288,32 @@ class Runner:
             files.save_npy(self.path(f"S{{s}}G{g}n.npy"), self.policy.normvector)
 
     # --- checkpoints -------------------------------------------------------------------
-    def checkpoint_path(self) -> str:
-        return self.path("checkpointS{s}.npz")
+    def complete(self, ckpt: Mapping[str, Any]) -> bool:
+        """Its steps used and no generation awaiting its post-evaluation."""
+        return int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0
 
-    def save_checkpoint(self) -> None:
+    def best_entries(self) -> dict:
         empty = np.zeros(0)
-        t, params, figures = self.pending or (0, None, {})
-        entries = dict(
-            algorithm=np.array(self.optimizer.name),
-            options=runs.recorded_options(self.config),
-            nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
-            steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
-            bestfit=np.float64(self.bestfit), bestgfit=np.float64(self.bestgfit),
-            bestsol=empty if self.bestsol is None else self.bestsol,
-            bestgsol=empty if self.bestgsol is None else self.bestgsol,
-            stats=np.asarray(self.stats, dtype=np.float64),
-            last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
-            pending_generation=np.int64(t), pending_figures=np.array(json.dumps(figures)),
-            pending_params=empty if params is None else params,
-            **self.policy.normalization_state())
-        entries.update(checked_state(self.optimizer, self.optimizer.state(), entries))
-        files.save_npz(self.checkpoint_path(), **entries)
+        return dict(bestfit=np.float64(self.bestfit), bestgfit=np.float64(self.bestgfit),
+                    bestsol=empty if self.bestsol is None else self.bestsol,
+                    bestgsol=empty if self.bestgsol is None else self.bestgsol)
 
-    def resume(self) -> bool:
-        """Continue from this seed's checkpoint if it holds an unfinished run."""
-        path = self.checkpoint_path()
-        ckpt = runs.read(path)
-        if ckpt is None:
-            return False
-        if int(ckpt.get("steps", 0)) >= self.budget and int(ckpt.get("pending_generation", 0)) == 0:
-            print(runs.restarting(self.seed, path))
-            return False
-        try:
-            runs.check_origin(ckpt, path, self.optimizer.name, self.policy.nparams)
-            runs.check_options(ckpt, path, self.config)
-            self.generation_count = int(ckpt["generation"])
-            self.steps = int(ckpt["steps"])
-            self.elapsed_before = float(ckpt["runtime"])
-            self.bestfit, self.bestgfit = float(ckpt["bestfit"]), float(ckpt["bestgfit"])
-            self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
-            self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
-            self.stats = [row for row in ckpt["stats"]]
-            self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
-            if int(ckpt["pending_generation"]):
-                params = ckpt["pending_params"]
-                self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
-                                json.loads(str(ckpt["pending_figures"])))
-            self.policy.set_normalization_state(ckpt)
-            self.optimizer.set_state(ckpt)
-        except KeyError as err:   # e.g. written by an older version of es.py
-            raise runs.missing_entry(path, err) from None
+    def pending_entries(self) -> dict:
+        t, params, figures = self.pending or (0, None, {})
+        return dict(pending_generation=np.int64(t), pending_figures=np.array(json.dumps(figures)),
+                    pending_params=np.zeros(0) if params is None else params)
+
+    def state_entries(self, taken: Mapping[str, Any]) -> dict:
+        return checked_state(self.optimizer, self.optimizer.state(), taken)
+
+    def restore(self, ckpt: Mapping[str, Any]) -> None:
+        self.bestfit, self.bestgfit = float(ckpt["bestfit"]), float(ckpt["bestgfit"])
+        self.bestsol = ckpt["bestsol"] if ckpt["bestsol"].size else None
+        self.bestgsol = ckpt["bestgsol"] if ckpt["bestgsol"].size else None
+        if int(ckpt["pending_generation"]):
+            params = ckpt["pending_params"]
+            self.pending = (int(ckpt["pending_generation"]), params if params.size else None,
+                            json.loads(str(ckpt["pending_figures"])))
+        self.optimizer.set_state(ckpt)
         if self.optimizer.center is not None:
             self.policy.set_params(self.optimizer.center)
-        print(runs.resuming(self.seed, self.generation_count, path))
-        return True

@@ -1,118 +1,54 @@
-"""What the two runners (runner.Runner and coevo2.Coevo2) share: reading a run's
-checkpoint (checkpointS<seed>.npz) and the start of the console lines.
+"""A run's bookkeeping, written once for every algorithm: its files, run time,
+evaluation, checkpoint and resume, stop on request and console lines.
 
-A checkpoint is one .npz written atomically after every generation; a run killed at
-any moment resumes from the last one and gives the files an uninterrupted run gives.
+`Run` is the generation loop; an algorithm's run subclasses it and supplies one
+generation (`advance`), its start, its files and the state its checkpoint holds: the
+runner (evorobotpy.runner) for every ask/tell optimizer, coevo2 (evorobotpy.coevo2) for
+co-evolution. A checkpoint is written after every generation, so a run killed at any
+moment resumes from the last one and gives the files an uninterrupted run gives.
 Ctrl-C or SIGTERM during a run asks it to stop at the end of the generation, with its
 output files written as well (a second one stops it at once, checkpoint kept).
 """
+from __future__ import annotations
+
+import abc
 import json
 import os
 import signal
 import sys
 import threading
 import time
+from collections.abc import Mapping, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
-from evorobotpy.config import SECTIONS
-from evorobotpy.errors import StoppedOnRequest, UsageError
+from evorobotpy import checkpoints, files
+from evorobotpy.config import Config
+from evorobotpy.errors import StoppedOnRequest
+from evorobotpy.evaluation import Context, Evaluator, Job, Result, Rollouts, SerialEvaluator
+from evorobotpy.interface import MirroredPairs
 
 
-def read(path: str) -> dict:
-    """The checkpoint's arrays, or None if there is none; UsageError if unreadable."""
-    if not os.path.exists(path):
-        return None
-    try:
-        return dict(np.load(path, allow_pickle=False))
-    except (OSError, ValueError) as err:
-        raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
+class RunPolicy(Rollouts, Protocol):
+    """What a run needs of its policy (evorobotpy.policy.Policy) beyond an evaluator's:
+    the episodes per evaluation, the parameters, the genotype saved, and the
+    normalisation statistics it gathers."""
+    ntrials: int
+    nttrials: int
+    normalize: bool
+    params: np.ndarray
+    normvector: np.ndarray
 
+    def genotype(self) -> np.ndarray: ...
 
-def check_origin(ckpt: dict, path: str, algorithm: str, nparams: int) -> None:
-    """UsageError unless the checkpoint was written by `algorithm` for `nparams` parameters."""
-    if str(ckpt["algorithm"]) != algorithm or int(ckpt["nparams"]) != nparams:
-        raise UsageError(f"the checkpoint {path} is from another algorithm or network "
-                         f"({ckpt['algorithm']}, {int(ckpt['nparams'])} parameters); "
-                         f"delete it to start afresh")
+    def absorb_stats(self, stats: tuple | None) -> None: ...
 
+    def update_normalization(self) -> None: ...
 
-# Options that change no number of a run: where and how it runs, when files are written,
-# and its budget (raised to extend a finished run). Every other option is recorded in the
-# checkpoint, so that resuming with another .ini cannot silently change the run.
-NEUTRAL_OPTIONS = {"workers", "backend", "ray_address", "saveeach", "saveeachg", "fromgeneration",
-                   "import", "maxmsteps", "generations"}
+    def normalization_state(self) -> dict: ...
 
-
-def option_defaults(config) -> dict:
-    """{section: {option: default}} of the options of `config`'s .ini file: the table's,
-    and its algorithm's own in [ADAPT]."""
-    defaults = {section: {o.name: o.default for o in options} for section, options in SECTIONS.items()}
-    defaults["ADAPT"].update(config.algorithm_options)
-    return defaults
-
-
-def options_of(config) -> dict:
-    """{section: {option: value}} of the options that shape a run's numbers."""
-    record = {section: {name: getattr(config, section.lower()).values[name.lower()]
-                        for name in names if name.lower() not in NEUTRAL_OPTIONS}
-              for section, names in option_defaults(config).items()}
-    record["TASK"] = dict(config.task)
-    return record
-
-
-def recorded_options(config) -> np.ndarray:
-    """options_of(config) as JSON text, for the checkpoint."""
-    return np.array(json.dumps(options_of(config), sort_keys=True))
-
-
-def option_differences(ckpt: dict, config) -> list:
-    """'[SECTION] name = A there, B here' for each option that the checkpoint records
-    with a value A other than `config`'s B. An option it does not record (one added to
-    es.py after it was written) counts as having its default; [TASK] entries as unset."""
-    if "options" not in ckpt:   # written before checkpoints recorded their options
-        return []
-    recorded, now = json.loads(str(ckpt["options"])), options_of(config)
-    defaults = option_defaults(config)
-    defaults["TASK"] = {}
-    differences = []
-    for section, values in now.items():
-        there = recorded.get(section, {})
-        names = sorted(set(values) | set(there)) if section == "TASK" else values
-        for name in names:
-            old = there.get(name, defaults[section].get(name, "(unset)"))
-            new = values.get(name, "(unset)")
-            if old != new:
-                differences.append(f"[{section}] {name} = {_ini_text(old)} there, {_ini_text(new)} here")
-    return differences
-
-
-def _ini_text(value) -> str:
-    return str(int(value)) if isinstance(value, bool) else f"{value}"
-
-
-def check_options(ckpt: dict, path: str, config) -> None:
-    """UsageError if the checkpoint was written with other options than `config`'s."""
-    differences = option_differences(ckpt, config)
-    if differences:
-        raise UsageError(f"the checkpoint {path} was written with other options ({'; '.join(differences)}); "
-                         f"resume with the .ini that started it, or delete it to start afresh")
-
-
-def missing_entry(path: str, err: KeyError) -> UsageError:
-    """The error for a checkpoint that lacks an entry (e.g. written by an older es.py)."""
-    return UsageError(f"the checkpoint {path} lacks {err}; delete it to start afresh")
-
-
-def restarting(seed: int, path: str, budget: str = "maxmsteps") -> str:
-    """The line printed when a complete run's checkpoint is set aside for a new run."""
-    return (f"The run of seed {seed} in {path} is complete: starting a new one over its files "
-            f"(raise {budget} to extend it instead)")
-
-
-def resuming(seed: int, generation: int, path: str) -> str:
-    return (f"Resuming seed {seed} after generation {generation} from {path} "
-            f"(delete it to start afresh)")
+    def set_normalization_state(self, state: Mapping[str, Any]) -> None: ...
 
 
 class StopRequests:
@@ -133,19 +69,19 @@ class StopRequests:
                     self.previous[signum] = signal.signal(signum, self.handle)
         return self
 
-    def handle(self, signum: int, frame) -> None:
+    def handle(self, signum: int, frame: object) -> None:
         if self.requested is not None:
             raise KeyboardInterrupt
         self.requested = signal.Signals(signum)
         print(f"{self.requested.name}: stopping at the end of this generation "
               f"(again to stop now, losing it)", file=sys.stderr, flush=True)
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         for signum, handler in self.previous.items():
             signal.signal(signum, handler)
         self.previous = {}
 
-    def stopped(self, run) -> StoppedOnRequest:
+    def stopped(self, run: "Run") -> StoppedOnRequest:
         last = run.generation_count
         # es.py post-evaluates a generation with the next one's jobs, so the last line
         # printed (and the last row of the files) can be one generation behind
@@ -155,31 +91,196 @@ class StopRequests:
             f"written; run the same command to resume{then}", 128 + int(self.requested))
 
 
-def generations(run, advance, before_end=None) -> None:
-    """The generation loop of both runners: advance() until run.finished(), with a
-    checkpoint after every generation and the output files every saveeach minutes and
-    at the end (after before_end(), if given); then the run's time. Asked to stop, it
-    writes the files after the generation in progress and raises StoppedOnRequest."""
-    run.started = time.time()
-    last_save = time.time()
-    with StopRequests() as stop:
-        while not run.finished():
-            advance()
-            run.save_checkpoint()
-            if stop.requested:
-                run.save()
-                raise stop.stopped(run)
-            if time.time() - last_save > run.config.adapt.saveeach * 60:
-                run.save()
-                last_save = time.time()
-    if before_end is not None:
-        before_end()
-    run.save_checkpoint()
-    run.save()
-    minutes, seconds = divmod(int(run.runtime()), 60)
-    print(f"Simulation time: {minutes}m{seconds}s")
-
-
 def progress(seed: int, steps: int, budget: int, generation: int) -> str:
     """The start of a generation's console line."""
     return f"Seed {seed} ({100.0 * steps / budget:.1f}%) gen {generation} msteps {steps // 1000000}"
+
+
+class Run(abc.ABC):
+    """One replication of an experiment: the generation loop and its bookkeeping.
+
+    A subclass sets `name` (written into the checkpoint) and `columns` (of a statS row)
+    and writes `header`, `advance` (one generation, its line through `record`),
+    `write_files`, `state_entries` and `restore`; it may write `start` (a fresh run's
+    first state), `finish` (before the last files), `finished` and `complete`.
+    """
+    name: str = "run"
+    columns: tuple[str, ...] = ()
+    budget_options = "maxmsteps"            # what to raise to extend a complete run
+    bestsol: np.ndarray | None = None       # the best networks' genotypes, if it keeps any
+    bestgsol: np.ndarray | None = None
+
+    def __init__(self, policy: RunPolicy, config: Config, seed: int, outdir: str = ".",
+                 evaluator: Evaluator | None = None) -> None:
+        self.policy, self.config, self.seed, self.outdir = policy, config, seed, outdir
+        self.evaluator = evaluator or SerialEvaluator(policy)
+        self.budget = int(round(config.adapt.maxmsteps * 1e6))
+        self.generation_count = 0
+        self.steps = 0
+        self.stats: list = []
+        self.elapsed_before = 0.0   # run time spent before the last resume
+        self.started = time.time()  # reset when the generation loop starts
+        self.last: dict = {}        # figures of the last reported generation
+        self.reported = 0           # and its number
+        self.last_line = ""
+
+    # --- what each algorithm writes ----------------------------------------------------
+    @abc.abstractmethod
+    def header(self) -> str:
+        """The line printed when the run starts."""
+
+    @abc.abstractmethod
+    def advance(self) -> None:
+        """One generation (self.generation_count += 1), reported through `record`."""
+
+    @abc.abstractmethod
+    def write_files(self) -> None:
+        """The output files of the algorithm (statS<s>.csv is written for all)."""
+
+    @abc.abstractmethod
+    def state_entries(self, taken: Mapping[str, Any]) -> dict:
+        """What the checkpoint holds besides the `taken` entries, to resume exactly."""
+
+    @abc.abstractmethod
+    def restore(self, ckpt: Mapping[str, Any]) -> None:
+        """Back to the state of a checkpoint (whose common entries are read already)."""
+
+    def start(self) -> None:
+        """A fresh run's first state (none is needed by default)."""
+
+    def finish(self) -> None:
+        """What the run does after its last generation, before its last files."""
+
+    def finished(self) -> bool:
+        return self.steps >= self.budget
+
+    def complete(self, ckpt: Mapping[str, Any]) -> bool:
+        """Whether a checkpoint holds a finished run (which a new run then replaces)."""
+        return int(ckpt["steps"]) >= self.budget
+
+    def best_entries(self) -> dict:
+        """Checkpoint entries of the best networks, if the algorithm keeps any."""
+        return {}
+
+    def pending_entries(self) -> dict:
+        """Checkpoint entries of a generation whose line is still to come."""
+        return {}
+
+    # --- evaluation --------------------------------------------------------------------
+    def begin_generation(self, family: MirroredPairs | None = None) -> None:
+        """The normalisation from all the statistics so far, and what this generation's
+        jobs share, to the evaluator."""
+        self.policy.update_normalization()
+        normvector = self.policy.normvector.copy() if self.policy.normalize else None
+        self.evaluator.set_context(Context(normvector, family))
+
+    def evaluate(self, jobs: Sequence[Job]) -> np.ndarray:
+        """Fitness of each job, in order; counts steps and gathers normalisation statistics."""
+        return self.folded(self.evaluator.run(jobs))
+
+    def folded(self, results: Sequence[Result]) -> np.ndarray:
+        fitness = np.empty(len(results))
+        for i, result in enumerate(results):
+            fitness[i] = self.fold(result)
+        return fitness
+
+    def fold(self, result: Result) -> float:
+        """A result's steps and statistics into the run's, in job order."""
+        self.steps += result.steps
+        self.policy.absorb_stats(result.norm_stats)
+        return result.fitness
+
+    # --- console lines -----------------------------------------------------------------
+    def progress(self, generation: int, steps: int | None = None) -> str:
+        return progress(self.seed, self.steps if steps is None else steps, self.budget, generation)
+
+    def record(self, generation: int, figures: dict, row: list, line: str) -> None:
+        """Generation's row, its figures and its console line."""
+        self.last, self.reported, self.last_line = figures, generation, line
+        self.stats.append(row)
+        print(line, flush=True)
+
+    # --- the run -----------------------------------------------------------------------
+    def path(self, name: str) -> str:
+        return os.path.join(self.outdir, name.format(s=self.seed))
+
+    def runtime(self) -> float:
+        return self.elapsed_before + time.time() - self.started
+
+    def run(self) -> None:
+        """The whole run (resumed from its checkpoint if there is one)."""
+        if not self.resume():
+            self.start()
+        print(self.header())
+        self.loop()
+
+    def loop(self) -> None:
+        """advance() until finished(), with a checkpoint after every generation and the
+        output files every saveeach minutes and at the end; then the run's time. Asked
+        to stop, it writes the files after the generation in progress and raises
+        StoppedOnRequest."""
+        self.started = time.time()
+        last_save = time.time()
+        with StopRequests() as stop:
+            while not self.finished():
+                self.advance()
+                self.save_checkpoint()
+                if stop.requested:
+                    self.save()
+                    raise stop.stopped(self)
+                if time.time() - last_save > self.config.adapt.saveeach * 60:
+                    self.save()
+                    last_save = time.time()
+        self.finish()
+        self.save_checkpoint()
+        self.save()
+        minutes, seconds = divmod(int(self.runtime()), 60)
+        print(f"Simulation time: {minutes}m{seconds}s")
+
+    # --- files -------------------------------------------------------------------------
+    def save(self) -> None:
+        """The output files, each written atomically, statS<s>.csv among them."""
+        self.write_files()
+        files.save_csv(self.path("statS{s}.csv"), ["generation", *self.columns],
+                       [[g + 1, *row] for g, row in enumerate(self.stats)])
+        print("save data", flush=True)
+
+    # --- checkpoints -------------------------------------------------------------------
+    def checkpoint_path(self) -> str:
+        return self.path("checkpointS{s}.npz")
+
+    def save_checkpoint(self) -> None:
+        entries = dict(
+            algorithm=np.array(self.name), options=checkpoints.recorded_options(self.config),
+            nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
+            steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
+            **self.best_entries(),
+            stats=np.asarray(self.stats, dtype=np.float64),
+            last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
+            **self.pending_entries(), **self.policy.normalization_state())
+        entries.update(self.state_entries(entries))
+        files.save_npz(self.checkpoint_path(), **entries)
+
+    def resume(self) -> bool:
+        """Continue from this seed's checkpoint if it holds an unfinished run."""
+        path = self.checkpoint_path()
+        ckpt = checkpoints.read(path)
+        if ckpt is None:
+            return False
+        try:
+            if self.complete(ckpt):
+                print(checkpoints.restarting(self.seed, path, self.budget_options))
+                return False
+            checkpoints.check_origin(ckpt, path, self.name, self.policy.nparams)
+            checkpoints.check_options(ckpt, path, self.config)
+            self.generation_count = int(ckpt["generation"])
+            self.steps = int(ckpt["steps"])
+            self.elapsed_before = float(ckpt["runtime"])
+            self.stats = list(ckpt["stats"])
+            self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
+            self.policy.set_normalization_state(ckpt)
+            self.restore(ckpt)
+        except KeyError as err:   # e.g. written by an older version of es.py
+            raise checkpoints.missing_entry(path, err) from None
+        print(checkpoints.resuming(self.seed, self.generation_count, path))
+        return True

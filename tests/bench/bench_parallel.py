@@ -80,7 +80,7 @@ def seconds_per_generation(cfg, workers, generations, trained=None, seed=1):
             master = time.process_time() - cpu0     # this process: all of it with workers = 1
             steps = algo.steps - steps0
             episodes = sum(episode_seconds)
-            algo.flush()   # once a run: not part of a generation's cost
+            algo.finish()  # once a run: not part of a generation's cost
         return seconds / generations, steps / generations, episodes / generations, \
             master / generations
     finally:
