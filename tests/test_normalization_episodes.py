@@ -95,3 +95,60 @@ def test_normposteval_runs_give_the_same_bytes_with_one_or_two_workers(tmp_path)
 def test_normposteval_without_post_evaluations_is_refused():
     with pytest.raises(UsageError, match="normposteval = 1 needs post-evaluation episodes"):
         from_options("test.ini", environment="CartPole-v1", **{**OPTIONS, "nttrials": 0, "normposteval": 1})
+
+
+def test_the_policy_computes_the_networks_normalisation_vector_to_the_bit():
+    """The statistics live in the policy only; the means and stds it computes are those the
+    network's own updateNormalizationVectors computes from the same statistics, bit for bit
+    (tiny, huge, near-constant inputs and a variance that rounds below zero included)."""
+    policy = cartpole_policy()
+    n = policy.ninputs
+    rng = np.random.default_rng(11)
+    for trial in range(200):
+        count = 0.01 + float(rng.integers(0, 10 ** rng.integers(1, 7)))
+        mean = rng.normal(0, 10.0 ** rng.integers(-3, 4), n)
+        spread = np.abs(rng.normal(0, 10.0 ** rng.integers(-6, 3), n))
+        total = mean * count
+        squares = (mean ** 2 + spread ** 2) * count
+        if trial % 5 == 0:
+            squares = mean * mean * count * (1 - 1e-16)    # rounds to a variance just below 0
+        policy.norm_sum, policy.norm_sumsq, policy.norm_count = total, squares, count
+        policy.update_normalization()
+        policy.net.setNormalizationStats(total, squares, count)
+        mine = policy.normvector.copy()
+        policy.net.updateNormalizationVectors()         # writes the network's into the same buffer
+        assert mine.tobytes() == policy.normvector.tobytes(), trial
+
+
+class CountingNet:
+    """A network that counts the calls that move normalisation data between Python and C++."""
+    MOVES = ("setNormalizationVectors", "setNormalizationStats", "updateNormalizationVectors",
+             "getNormalizationStats", "resetNormalizationVectors")
+
+    def __init__(self, net):
+        self.net, self.calls = net, {name: 0 for name in self.MOVES}
+
+    def __getattr__(self, name):
+        if name in self.MOVES:
+            self.calls[name] += 1
+        return getattr(self.net, name)
+
+
+def test_one_transfer_of_the_normalisation_per_generation_and_the_statistics_never():
+    """Per generation the network is handed the vector once; the statistics stay in the
+    policy. What a rollout gathers (here every post-evaluation episode, normposteval = 1)
+    is collected in the network's zeroed accumulator and read back, episode by episode."""
+    config = from_options("test.ini", environment="MountainCarContinuous-v0", samplesize=3, ntrials=1,
+                          nttrials=2, nhiddens=3, normalize=1, normposteval=1, maxsteps=50, maxmsteps=1.0)
+    policy = problems.make_policy(config)
+    policy.reset(5)
+    policy.net = counting = CountingNet(policy.net)
+    runner = Runner(Salimans, policy, config, seed=5)
+    for generation in range(1, 6):
+        before = dict(counting.calls)
+        runner.run_one_generation()      # its jobs, then its post-evaluation on its own
+        moved = {name: counting.calls[name] - before[name] for name in counting.calls}
+        assert moved == {"setNormalizationVectors": 1, "updateNormalizationVectors": 0,
+                         "resetNormalizationVectors": 0,
+                         "setNormalizationStats": 1, "getNormalizationStats": 2}, generation
+    assert policy.norm_count == pytest.approx(0.01 + 5 * 100)   # 5 post-evaluations of 2 x 50 steps

@@ -17,6 +17,10 @@ from evorobotpy import classic_twins, seeding
 from evorobotpy.errors import UsageError
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
+# the statistics' priors (sum of squares and count), and the smallest variance used: they
+# keep the first stds finite and no input is blown up by a near-constant one
+NORMALIZATION_PRIOR = 0.01
+MIN_VARIANCE = 0.01
 
 
 class Collect(enum.IntEnum):
@@ -95,30 +99,43 @@ class Policy:
         self.set_normalization_vector(values[self.nparams:expected])
 
     # --- normalisation -------------------------------------------------------------
-    # The run's statistics live here (sum, sum of squares, count per input, with the
-    # original's small priors). A rollout collects into the network's zeroed statistics and
-    # leaves them in `collected_stats`; the algorithm folds them in with `absorb_stats` in
-    # candidate order, so the totals do not depend on which process ran which episode.
+    # The run's statistics live here, and only here: sum, sum of squares and count per
+    # input, with small priors. A rollout collects into the network's accumulator (zeroed
+    # first) and leaves what it gathered in `collected_stats`; the run folds them in with
+    # `absorb_stats` in candidate order, so the totals do not depend on which process ran
+    # which episode. Each generation the means and stds are computed from the totals into
+    # `normvector`, the buffer the network shares, and the network takes them from there
+    # once (set_normalization_vector, called by the evaluator with the generation's
+    # vector): one transfer per generation, the statistics never.
     def reset_normalization(self) -> None:
+        """No statistics but the priors; inputs unchanged (means 0, stds 1)."""
         self.norm_sum = np.zeros(self.ninputs)
-        self.norm_sumsq = np.full(self.ninputs, 0.01)
-        self.norm_count = 0.01
+        self.norm_sumsq = np.full(self.ninputs, NORMALIZATION_PRIOR)
+        self.norm_count = NORMALIZATION_PRIOR
         if self.normalize:
-            self.net.resetNormalizationVectors()
+            self.normvector[:self.ninputs] = 0.0
+            self.normvector[self.ninputs:] = 1.0
+            self.net.setNormalizationVectors()
 
-    def absorb_stats(self, stats) -> None:
+    def absorb_stats(self, stats: tuple | None) -> None:
         if stats is not None:
             self.norm_sum += stats[0]
             self.norm_sumsq += stats[1]
             self.norm_count += stats[2]
 
     def update_normalization(self) -> None:
-        """Means and stds from all statistics so far, into the network and the normvector."""
+        """Means and stds from all statistics so far into `normvector` (the evaluator
+        hands it to the networks that run the episodes). The arithmetic is the
+        network's own (evonet's updateNormalizationVectors), operation by operation, so
+        the vector is the same to the bit."""
         if self.normalize:
-            self.net.setNormalizationStats(self.norm_sum, self.norm_sumsq, self.norm_count)
-            self.net.updateNormalizationVectors()
+            mean = self.norm_sum / self.norm_count
+            variance = self.norm_sumsq / self.norm_count - mean * mean
+            self.normvector[:self.ninputs] = mean
+            self.normvector[self.ninputs:] = np.sqrt(np.where(variance < MIN_VARIANCE, MIN_VARIANCE, variance))
 
-    def set_normalization_vector(self, vector: np.ndarray) -> None:
+    def set_normalization_vector(self, vector: np.ndarray | None) -> None:
+        """The means and stds the network normalises its inputs with from now on."""
         if self.normalize and vector is not None:
             self.normvector[:] = vector
             self.net.setNormalizationVectors()
