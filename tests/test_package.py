@@ -89,6 +89,23 @@ def test_the_optimizer_interface_is_a_leaf():
         "False False"]
 
 
+def test_modules_are_loaded_by_name_only_where_the_user_names_them():
+    """Edges in the open: the package reaches its modules, the compiled tasks and the
+    Gymnasium providers by import statements (envnames.py is their registry); a module is
+    imported by its name only when a user gives the name (module:Class, [ADAPT] import)."""
+    by_name = {}
+    for name in sorted(os.listdir(PACKAGE)):
+        if name.endswith(".py"):
+            for node in ast.walk(ast.parse(open(os.path.join(PACKAGE, name)).read())):
+                if isinstance(node, ast.Call) and ast.unparse(node.func) in (
+                        "importlib.import_module", "__import__", "importlib.util.spec_from_file_location"):
+                    by_name.setdefault(name, []).append(ast.unparse(node.args[0]))
+    assert by_name == {"algorithms.py": ["module_name", "module_name"], "envnames.py": ["module"]}
+    from evorobotpy import envnames
+    assert set(envnames.ER_TASKS) == {"ErDiscrim", "ErDpole", "ErPredprey"}
+    assert [task.load().__name__ for task in envnames.ER_TASKS.values()] == list(envnames.ER_TASKS)
+
+
 def test_python_m_evorobotpy_is_es_py(workdir):
     write_ini(workdir, "[ADAPT]\nenvironment = CartPole-v1\nmaxmsteps = 0.003\nsampleSize = 4\n"
                        "[POLICY]\nntrials = 1\nnttrials = 2\nmaxsteps = 100\nnhiddens = 3\n")

@@ -71,7 +71,10 @@ def test_er_task_names_map_to_their_gymnasium_ids(tmp_path, monkeypatch):
         "import gymnasium as gym\n"
         "gym.register('ErDiscrim-v0', entry_point='gymnasium.envs.classic_control:CartPoleEnv')\n")
     monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setattr(envnames, "ID_PROVIDERS", ("fake_er_provider",))
+
+    def register():
+        import fake_er_provider  # noqa: F401
+    monkeypatch.setattr(envnames, "GYM_PROVIDERS", (envnames.GymProvider("fake_er_provider", register, False),))
     had_id = "ErDiscrim-v0" in gym.registry
     try:
         assert rl.resolve_env_id("ErDiscrim", []) == "ErDiscrim-v0"

@@ -2,9 +2,10 @@
 
 Imported when an environment first renders, so making and stepping one never loads it.
 """
-import importlib
+from types import ModuleType
 
 
-def load_renderworld():
+def load_renderworld() -> ModuleType:
     """The evorobotpy.renderworld module."""
-    return importlib.import_module("evorobotpy.renderworld")
+    from evorobotpy import renderworld
+    return renderworld

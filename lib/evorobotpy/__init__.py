@@ -3,6 +3,7 @@
 The modules, each with one job:
 
     config, options  the .ini file read into one validated Config; an option's declaration
+    envnames     the registry of environment names: Er tasks, Gymnasium id providers
     problems     environment name -> a Policy (network + environment) that runs episodes
     policy       the policies of Gymnasium, PyBullet and Er problems
     evaluation   jobs, results, the Evaluator protocol and the serial / process evaluators

@@ -101,9 +101,8 @@ def describe_options(algorithms: Mapping[str, Sequence[Option]] | None = None) -
 def task_options() -> dict:
     """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables,
     for the Er tasks that have any."""
-    import importlib
-    rows = {task: task_option_rows(importlib.import_module(task)) for task in ER_TASKS}
-    return {task: options for task, options in rows.items() if options}
+    rows = {name: task_option_rows(task.load()) for name, task in ER_TASKS.items()}
+    return {name: options for name, options in rows.items() if options}
 
 
 def task_option_rows(module) -> list:

@@ -1,26 +1,23 @@
-"""From the .ini's environment name to a ready Policy: one lookup table, no guessing.
+"""From the .ini's environment name to a ready Policy, through the registry of
+evorobotpy.envnames: no guessing.
 
-Er tasks (the C++ modules ErDiscrim, ErDpole, ErPredprey) are listed by name; anything
-else is a Gymnasium id, found as envnames.resolve_gym_id says (after importing the
-module named by `[ADAPT] import`, if any).
+Er tasks (the C++ modules ErDiscrim, ErDpole, ErPredprey) are listed there by name;
+anything else is a Gymnasium id, found as envnames.resolve_gym_id says (after importing
+the module named by `[ADAPT] import`, if any).
 """
 import difflib
-import importlib
 
 from evorobotpy import config as config_module
-from evorobotpy.envnames import ER_TASKS, resolve_gym_id
+from evorobotpy.envnames import ER_TASKS, PYBULLET_PACKAGES, ErTask, resolve_gym_id
 from evorobotpy.errors import UsageError
 from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
-
-ER_ROBOTS = {"ErDiscrim": 1, "ErDpole": 1, "ErPredprey": 2}
-BULLET_PROVIDERS = ("evobullet", "pybullet_envs_gymnasium", "balance_bot")   # PyBullet robots
 
 
 def make_policy(config, render_mode: str = None):   # -> a policy of evorobotpy.policy
     """Build the environment named in `config` and the policy that runs it."""
     name = config.adapt.environment
     if name in ER_TASKS:
-        return _make_er(config, name)
+        return _make_er(config, ER_TASKS[name])
     if config.task:
         raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options")
     return _make_gym(config, name, render_mode)
@@ -43,14 +40,13 @@ def apply_task_options(config, name, env, module):
             raise UsageError(f"{config.path}: [TASK] {key} = {text!r}: {err}") from None
 
 
-def _make_er(config, name):
-    module = importlib.import_module(name)
-    robots = ER_ROBOTS[name]
+def _make_er(config, task: ErTask):
+    module, robots = task.load(), task.robots
     if config.adapt.nrobots != robots:
-        raise UsageError(f"{config.path}: {name} simulates {robots} robot(s) but "
+        raise UsageError(f"{config.path}: {task.name} simulates {robots} robot(s) but "
                          f"[ADAPT] nrobots = {config.adapt.nrobots}")
     env = module.PyErProblem()
-    apply_task_options(config, name, env, module)
+    apply_task_options(config, task.name, env, module)
     if hasattr(env, "maxsteps"):
         env.maxsteps = config.policy.maxsteps   # episode length comes from the .ini
     return ErPolicy(config, env, nrobots=robots, heterogeneous=config.adapt.heterogeneous)
@@ -70,7 +66,7 @@ def _make_gym(config, name, render_mode):
     if isinstance(env.action_space, spaces.Discrete):
         return GymPolicyDiscr(config, env)
     if isinstance(env.action_space, spaces.Box):
-        bullet = type(env.unwrapped).__module__.split(".")[0] in BULLET_PROVIDERS
+        bullet = type(env.unwrapped).__module__.split(".")[0] in PYBULLET_PACKAGES
         return (BulletPolicy if bullet else GymPolicy)(config, env)
     raise UsageError(f"{name}: action space {env.action_space} is not supported")
 

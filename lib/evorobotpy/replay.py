@@ -11,6 +11,7 @@ import numpy as np
 from evorobotpy import display
 from evorobotpy import files
 from evorobotpy import seeding
+from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 
 
@@ -77,7 +78,7 @@ def run(config, args) -> None:
     from evorobotpy import renderworld
     path = os.path.join(args.outdir, args.testfile) if args.testfile else None
     recorder = make_recorder(args.video) if args.video else None
-    is_er = config.adapt.environment in problems.ER_TASKS
+    is_er = config.adapt.environment in ER_TASKS
     gym_frames = not is_er and args.test == 1
     render_mode = None
     if gym_frames:

@@ -156,7 +156,10 @@ def model_base(path):
 def resolve_env_id(name, imports):
     """The registered Gymnasium id for `name`; the Er tasks by their Gymnasium wrappers."""
     if name in ER_TASKS:
-        name += "-v0"    # registered by the module ergym
+        gym_id = ER_TASKS[name].gym_id
+        if gym_id is None:
+            raise UsageError(f"{name} has no Gymnasium id for rl.py (it is evolved with es.py)")
+        name = gym_id    # registered by the module ergym
     return resolve_gym_id(name, imports, import_label="--import")
 
 
