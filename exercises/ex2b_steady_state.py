@@ -23,7 +23,7 @@ import argparse
 import gymnasium as gym
 import numpy as np
 
-from ex2a_numpy_policy import make_policy, run_episode   # beside this script
+from ex2a_numpy_policy import make_policy, run_episode  # beside this script
 
 POSTEVAL_SEED_OFFSET = 100000   # post-evaluation episodes never seen during evolution
 

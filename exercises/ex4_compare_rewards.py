@@ -23,7 +23,7 @@ ROBOTS = ["Hopper", "Walker2D", "HalfCheetah", "Ant", "Humanoid"]
 
 def stock_terms(env):
     """The stock env keeps the last step's terms in `rewards`, in the order of STOCK_TERMS."""
-    return dict(zip(STOCK_TERMS, env.unwrapped.rewards))
+    return dict(zip(STOCK_TERMS, env.unwrapped.rewards, strict=True))
 
 
 def format_terms(terms):

@@ -23,6 +23,7 @@ import configparser
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -153,7 +154,7 @@ def main(argv=None):
             print(f"evolving {args.budget:g} million steps with seed {args.seed} in {args.outdir}/ ...",
                   flush=True)
             genotype = evolve(ini, args.seed, os.path.abspath(args.outdir))
-            print(open(os.path.join(args.outdir, f"S{args.seed}.fit")).read().strip())
+            print(Path(os.path.join(args.outdir, f"S{args.seed}.fit")).read_text().strip())
     policy = make_discrim_policy(ini, genotype, args.seed)
     print(f"testing {genotype or 'a random network'}"
           + (f" with extra sensor noise {args.test_noise:g}" if args.test_noise else ""))

@@ -4,6 +4,7 @@ import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -36,7 +37,7 @@ def run_es(args, cwd, timeout=600):
 
 def fit_value(folder, seed, key):
     """A number of the S<seed>.fit line, e.g. fit_value(folder, 1, "bestgfit")."""
-    text = open(os.path.join(folder, f"S{seed}.fit")).read()
+    text = Path(os.path.join(folder, f"S{seed}.fit")).read_text()
     return float(re.search(rf"{key} (-?[\d.]+)", text).group(1))
 
 

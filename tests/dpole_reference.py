@@ -41,12 +41,12 @@ def derivative(state, force):
 
 def rk4_step(state, force, h=TAU):
     def shifted(k, c):
-        return [s + c * d for s, d in zip(state, k)]
+        return [s + c * d for s, d in zip(state, k, strict=True)]
     k1 = derivative(state, force)
     k2 = derivative(shifted(k1, h / 2), force)
     k3 = derivative(shifted(k2, h / 2), force)
     k4 = derivative(shifted(k3, h), force)
-    return [s + h / 6 * (a + 2 * b + 2 * c + d) for s, a, b, c, d in zip(state, k1, k2, k3, k4)]
+    return [s + h / 6 * (a + 2 * b + 2 * c + d) for s, a, b, c, d in zip(state, k1, k2, k3, k4, strict=True)]
 
 
 def control_step(state, action):

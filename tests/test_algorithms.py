@@ -1,6 +1,7 @@
 """SSS, the hill climber and CMA-ES solve CartPole from fixed seeds within small budgets."""
 import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ CARTPOLE = os.path.join(ROOT, "xcartpole")
 
 
 def ini_with_budget(tmp_path, name, budget):
-    text = open(os.path.join(CARTPOLE, name)).read()
+    text = Path(os.path.join(CARTPOLE, name)).read_text()
     text = re.sub(r"(?m)^maxmsteps = .*$", f"maxmsteps = {budget}", text)
     (tmp_path / name).write_text(text)
     return name
@@ -27,7 +28,7 @@ def test_solves_cartpole(tmp_path, ini, algo, budget):
     args = ["-f", ini_with_budget(tmp_path, ini, budget), "-s", "3", "-w", "1"] + (["-a", algo] if algo else [])
     result = run_es(args, str(tmp_path))
     assert result.returncode == 0, result.stderr
-    fit = open(tmp_path / "S3.fit").read()
+    fit = Path(tmp_path / "S3.fit").read_text()
     assert float(re.search(r"bestgfit (\S+)", fit).group(1)) == 500.0
     stats = np.load(tmp_path / "statS3.npy").reshape(-1, 6)
     assert np.all(stats[:, 3] <= stats[:, 1] + 1e-9)      # a generation's best <= the best so far
@@ -38,7 +39,7 @@ def test_solves_cartpole(tmp_path, ini, algo, budget):
 
 
 def test_sss_odd_population_is_refused(tmp_path):
-    text = open(os.path.join(CARTPOLE, "cartpole-sss.ini")).read().replace("sampleSize = 10", "sampleSize = 7")
+    text = Path(os.path.join(CARTPOLE, "cartpole-sss.ini")).read_text().replace("sampleSize = 10", "sampleSize = 7")
     (tmp_path / "odd.ini").write_text(text)
     result = run_es(["-f", "odd.ini", "-s", "1", "-w", "1"], str(tmp_path))
     assert result.returncode == 2 and "even population" in result.stderr
@@ -46,10 +47,10 @@ def test_sss_odd_population_is_refused(tmp_path):
 
 
 def test_sss_generation_best_is_the_real_maximum(tmp_path):
-    from fake_policy import QuadraticPolicy
     from evorobotpy.config import from_options
     from evorobotpy.runner import Runner
     from evorobotpy.sss import SSS
+    from fake_policy import QuadraticPolicy
     config = from_options("t.ini", environment="Quadratic", algo="SSS", maxmsteps=1.0, samplesize=6,
                           noisestddev=0.1, sameenvcond=0, saveeach=60.0)
     policy = QuadraticPolicy(3, ntrials=1, nttrials=4)

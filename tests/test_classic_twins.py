@@ -8,6 +8,7 @@ computes in float64, the next ones in float32), and the cases where no twin may 
 """
 import os
 import re
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -78,7 +79,7 @@ def test_a_step_equals_gymnasiums(name):
 
 
 def policy_for(folder, ini, tmp_path, **changes):
-    text = open(os.path.join(ROOT, folder, ini)).read()
+    text = Path(os.path.join(ROOT, folder, ini)).read_text()
     for key, value in changes.items():
         text, count = re.subn(rf"(?m)^{key}\s*=.*$", f"{key} = {value}", text)
         assert count == 1, key

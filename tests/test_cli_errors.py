@@ -1,4 +1,6 @@
 """Bad input to es.py: one clear line on stderr, exit status 2, never a traceback."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -103,6 +105,7 @@ def test_resuming_with_other_options_names_them(workdir):
 def test_an_option_the_checkpoint_does_not_record_counts_as_its_default(workdir):
     """A checkpoint written before an option existed: the option had its default then."""
     import json
+
     from evorobotpy import checkpoints
     from evorobotpy.config import from_options
     config = from_options(environment="CartPole-v1", nhiddens=3)
@@ -121,7 +124,7 @@ def test_the_options_left_out_of_the_record_are_options():
     from evorobotpy import checkpoints
     from evorobotpy.config import SECTIONS
     names = {o.name.lower() for options in SECTIONS.values() for o in options}
-    assert checkpoints.NEUTRAL_OPTIONS <= names, checkpoints.NEUTRAL_OPTIONS - names
+    assert names >= checkpoints.NEUTRAL_OPTIONS, checkpoints.NEUTRAL_OPTIONS - names
 
 
 DISCRIM = """[ADAPT]
@@ -162,5 +165,5 @@ def test_task_options_change_the_run(workdir):
         write_ini(workdir, DISCRIM + task)
         result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], workdir)
         assert result.returncode == 0, result.stderr
-        fits[task] = open(f"{workdir}/S1.fit").read().split(" runtime")[0]
+        fits[task] = Path(f"{workdir}/S1.fit").read_text().split(" runtime")[0]
     assert len(set(fits.values())) == 2

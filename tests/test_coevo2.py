@@ -8,9 +8,8 @@ import shutil
 import numpy as np
 import pytest
 
-from evorobotpy import coevo2, problems
-from evorobotpy import config as configuration
 from conftest import run_es, write_ini
+from evorobotpy import coevo2, config as configuration, problems
 
 SEED = 2
 N = 597   # per network: biases 5 + 2, LSTM 4 gates x 5 units x (24 inputs + 5 hiddens), W_oh 2 x 5

@@ -1,11 +1,12 @@
 """The .ini parser: typed options, defaults, and one-line errors for mistakes."""
+import dataclasses
 import glob
 import os
 
 import pytest
 
-from evorobotpy import config
 from conftest import ROOT, write_ini
+from evorobotpy import config
 from evorobotpy.errors import UsageError
 
 MINIMAL = "[ADAPT]\nenvironment = CartPole-v1\n"
@@ -27,7 +28,7 @@ def test_keys_are_case_insensitive(workdir):
 
 def test_config_is_immutable(workdir):
     cfg = config.load(write_ini(workdir, MINIMAL))
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         cfg.adapt = None
 
 

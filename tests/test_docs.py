@@ -16,6 +16,7 @@ import shlex
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -54,7 +55,8 @@ def guide_files():
 
 def code_blocks(path):
     """(language, lines, norun, first line number) of every fenced block of `path`."""
-    blocks, lines = [], open(path).read().splitlines()
+    with open(path) as f:
+        blocks, lines = [], f.read().splitlines()
     i, previous = 0, ""
     while i < len(lines):
         match = re.match(r"^```\s*([\w-]*)\s*$", lines[i])
@@ -100,13 +102,13 @@ def shell_blocks():
 # --- (a) the option table ---------------------------------------------------------------
 
 def test_options_table_matches_the_parser():
-    text = open(make_options.ES_DOC).read()
+    text = Path(make_options.ES_DOC).read_text()
     assert make_options.rewrite(text) == text, "run python3 doc/make_options.py"
     assert make_options.main(["--check"]) == 0
 
 
 def test_options_table_lists_every_option_with_its_default():
-    block = open(make_options.ES_DOC).read().split(make_options.BEGIN)[1].split(make_options.END)[0]
+    block = Path(make_options.ES_DOC).read_text().split(make_options.BEGIN)[1].split(make_options.END)[0]
     for section, options in config.SECTIONS.items():
         assert f"#### [{section}]" in block
         for option in options:
@@ -127,14 +129,14 @@ def test_rewrite_replaces_only_the_block():
 
 def test_relative_links_resolve():
     for path in guide_files():
-        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", open(path).read()):
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", Path(path).read_text()):
             if "://" in target:
                 continue
             assert os.path.exists(os.path.join(os.path.dirname(path), target)), f"{path}: broken link {target}"
 
 
 def test_index_lists_every_chapter():
-    index = open(os.path.join(DOC, "index.md")).read()
+    index = Path(os.path.join(DOC, "index.md")).read_text()
     for name in os.listdir(DOC):
         if name.endswith(".md") and name != "index.md":
             assert f"]({name})" in index, f"index.md does not link {name}"
@@ -264,7 +266,7 @@ API_DOC = os.path.join(DOC, "api.md")
 
 def api_examples():
     """{example name: [(file name or None, code)]} of the blocks marked <!-- example NAME [FILE] -->."""
-    examples, lines = {}, open(API_DOC).read().splitlines()
+    examples, lines = {}, Path(API_DOC).read_text().splitlines()
     for i, line in enumerate(lines):
         marker = re.match(r"<!-- example (\w+)(?: (\S+))? -->", line.strip())
         if marker:

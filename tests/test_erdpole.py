@@ -7,8 +7,8 @@ import textwrap
 import numpy as np
 import pytest
 
-import ErDpole
 import dpole_reference as ref
+import ErDpole
 
 R = [1.944, 1.215, 0.10472, 0.135088, 0.10472, 0.135088]
 
@@ -173,7 +173,7 @@ def test_same_seed_same_resets_and_episode():
     a, oa, aa, da = make_task(seed=42)
     b, ob, ab, db = make_task(seed=42)
     np.testing.assert_array_equal(reset_states(a, 5), reset_states(b, 5))
-    for task, act in ((a, aa), (b, ab)):
+    for task, _act in ((a, aa), (b, ab)):
         task.seed(7)
         task.reset()
     for k in range(100):
@@ -240,9 +240,9 @@ def test_registered_buffers_are_kept_alive():
     arrays = [np.zeros(3, np.float32), np.zeros(1, np.float32), np.zeros(1, np.int32),
               np.zeros(100)]
     before = [sys.getrefcount(a) for a in arrays]
-    for reg, arr in zip((task.copyObs, task.copyAct, task.copyDone, task.copyDobj), arrays):
+    for reg, arr in zip((task.copyObs, task.copyAct, task.copyDone, task.copyDobj), arrays, strict=True):
         reg(arr)
-    assert all(sys.getrefcount(a) > b for a, b in zip(arrays, before))
+    assert all(sys.getrefcount(a) > b for a, b in zip(arrays, before, strict=True))
 
 
 def test_bad_buffers_raise_clear_errors():

@@ -64,7 +64,7 @@ def test_run_episode_equals_python_loop_bit_for_bit(index, rand_act):
         task.seed(1234)
         policy.seed(99)
         trace = []
-        for episode in range(3):
+        for _ in range(3):
             if fast:
                 total, steps = task.run_episode(policy, 1000)
             else:

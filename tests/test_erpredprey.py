@@ -103,7 +103,7 @@ def test_prey_survives_the_episode():
     env.reset()
     act[:] = [-1.0, -1.0, -1.0, -1.0]  # both back away from each other
     total = 0.0
-    for t in range(1, 16):
+    for _ in range(15):
         total += env.step()
         assert done[0] == 0   # as in the reference, the time limit is the caller's to stop at
     assert total == 0.0 and obs[22] == 1.0

@@ -45,7 +45,7 @@ def test_xavier_std_per_block(arch, stds):
     assert np.all(bh == 0) and np.all(bo == 0) and np.all(logstd == 0)
     expected = stds(I, H, O)
     assert len(weights) == len(expected)
-    for w, s in zip(weights, expected):
+    for w, s in zip(weights, expected, strict=True):
         n = w.size                                   # >= 400 samples in every block
         assert abs(w.mean()) < 4 * s / np.sqrt(n)
         assert w.std() == pytest.approx(s, rel=5 / np.sqrt(n))

@@ -9,7 +9,7 @@ def formula(I, H, O, net_type, bias, rand_act=0, nbins=1, nnetworks=1, heterogen
     O = O * nbins
     if net_type == 0:
         sizes = [I] + ([H] if H and layers == (None,) else [m for m in layers if m]) + [O]
-        weights = sum(a * b for a, b in zip(sizes[1:], sizes[:-1]))
+        weights = sum(a * b for a, b in zip(sizes[1:], sizes[:-1], strict=True))
     elif net_type == 1:
         weights = H * I + H * H + O * H + O * O
     elif net_type == 2:

@@ -1,6 +1,7 @@
 """Short es.py runs of the shipped PyBullet and Er experiments, as a user starts them."""
 import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +11,7 @@ from conftest import ROOT, run_es
 
 def copy_ini(tmp_path, folder, name, **overrides):
     """The shipped .ini with some options replaced (e.g. a tiny budget)."""
-    text = open(os.path.join(ROOT, folder, name)).read()
+    text = Path(os.path.join(ROOT, folder, name)).read_text()
     for key, value in overrides.items():
         text, count = re.subn(rf"(?m)^{key} *=.*$", f"{key} = {value}", text)
         assert count == 1, key

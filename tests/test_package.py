@@ -5,6 +5,7 @@ import ast
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import evorobotpy
 from conftest import ROOT, run_es, write_ini
@@ -25,14 +26,14 @@ def test_nothing_edits_the_import_path():
                  for f in names if f.endswith((".py", ".md"))]
     me = os.path.abspath(__file__)
     offenders = [(os.path.relpath(path, ROOT), edit) for path in files if path != me
-                 for edit in PATH_EDITS if edit in open(path, encoding="utf-8").read()]
+                 for edit in PATH_EDITS if edit in Path(path).read_text(encoding="utf-8")]
     assert offenders == []
 
 
 def package_imports(path):
     """The evorobotpy modules that the module at `path` imports, wherever the import is."""
     found = set()
-    for node in ast.walk(ast.parse(open(path).read())):
+    for node in ast.walk(ast.parse(Path(path).read_text())):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.startswith("evorobotpy.")}
         elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("evorobotpy"):
@@ -67,7 +68,7 @@ def test_scripts_in_bin_are_thin():
     for path in tracked_files("bin/*.py") or []:
         if path.endswith("testnet.py"):     # the network demo: a script over `net` itself
             continue
-        code = [line for line in open(path) if line.strip() and not line.startswith("#")]
+        code = [line for line in Path(path).read_text().splitlines() if line.strip() and not line.startswith("#")]
         assert len(code) <= 8, f"{path} has {len(code)} lines"
         assert "from evorobotpy." in "".join(code)
 
@@ -96,7 +97,7 @@ def test_modules_are_loaded_by_name_only_where_the_user_names_them():
     by_name = {}
     for name in sorted(os.listdir(PACKAGE)):
         if name.endswith(".py"):
-            for node in ast.walk(ast.parse(open(os.path.join(PACKAGE, name)).read())):
+            for node in ast.walk(ast.parse(Path(os.path.join(PACKAGE, name)).read_text())):
                 if isinstance(node, ast.Call) and ast.unparse(node.func) in (
                         "importlib.import_module", "__import__", "importlib.util.spec_from_file_location"):
                     by_name.setdefault(name, []).append(ast.unparse(node.args[0]))
@@ -110,14 +111,14 @@ def test_python_m_evorobotpy_is_es_py(workdir):
     write_ini(workdir, "[ADAPT]\nenvironment = CartPole-v1\nmaxmsteps = 0.003\nsampleSize = 4\n"
                        "[POLICY]\nntrials = 1\nnttrials = 2\nmaxsteps = 100\nnhiddens = 3\n")
     script = run_es(["-f", "test.ini", "-s", "2", "-w", "1"], workdir)
-    stat = open(os.path.join(workdir, "statS2.npy"), "rb").read()
+    stat = Path(os.path.join(workdir, "statS2.npy")).read_bytes()
     os.remove(os.path.join(workdir, "checkpointS2.npz"))
     module = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "test.ini", "-s", "2", "-w", "1"],
                             cwd=workdir, capture_output=True, text=True, timeout=300)
     assert script.returncode == module.returncode == 0, script.stderr + module.stderr
     strip = [line for line in script.stdout.splitlines() if not line.startswith("Simulation time")]
     assert strip == [line for line in module.stdout.splitlines() if not line.startswith("Simulation time")]
-    assert open(os.path.join(workdir, "statS2.npy"), "rb").read() == stat
+    assert Path(os.path.join(workdir, "statS2.npy")).read_bytes() == stat
     helps = [subprocess.run(command, cwd=workdir, capture_output=True, text=True).stdout for command in
              ([sys.executable, os.path.join(ROOT, "bin", "es.py")], [sys.executable, "-m", "evorobotpy"])]
     assert helps[0] == helps[1] and "-f FILE" in helps[0]
@@ -138,7 +139,7 @@ def test_the_public_api_has_type_hints():
     missing = []
     for name in TYPED_MODULES:
         path = os.path.join(PACKAGE, name + ".py")
-        lines = open(path).read().splitlines()
+        lines = Path(path).read_text().splitlines()
         for node in ast.walk(ast.parse("\n".join(lines))):
             if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
                 commented = "# ->" in lines[node.lineno - 1] or "# ->" in lines[node.body[0].lineno - 2]

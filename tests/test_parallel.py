@@ -6,6 +6,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -96,7 +97,7 @@ def start_with_two_workers(tmp_path, **pipes):
     while not (tmp_path / "checkpointS1.npz").exists() and time.time() < deadline:
         time.sleep(0.05)
     # the children but multiprocessing's resource tracker (forked workers have es.py's command line)
-    workers = [p for p in children(process.pid) if "resource_tracker" not in open(f"/proc/{p}/cmdline").read()]
+    workers = [p for p in children(process.pid) if "resource_tracker" not in Path(f"/proc/{p}/cmdline").read_text()]
     assert len(workers) >= 2, workers
     return process, workers
 
@@ -126,7 +127,7 @@ def test_batches_send_the_long_job_alone_first_then_shrink():
         order += [i for i, _ in batch]
     assert order == list(range(1, 41))                 # every other job once, in order
     assert sizes[0] == 10 and sizes[-1] == 1           # a quarter of 40 episodes, down to one
-    assert all(a >= b for a, b in zip(sizes, sizes[1:]))
+    assert all(a >= b for a, b in zip(sizes, sizes[1:], strict=False))
 
     # a fake pool of two workers that answer in turn: results come back in job order
     given = []
@@ -197,7 +198,7 @@ def test_workers_end_when_the_master_is_killed(tmp_path):
     while any(os.path.exists(f"/proc/{p}") for p in workers) and time.time() < deadline:
         time.sleep(0.1)
     left = [p for p in workers if os.path.exists(f"/proc/{p}")
-            and open(f"/proc/{p}/stat").read().split()[2] != "Z"]
+            and Path(f"/proc/{p}/stat").read_text().split()[2] != "Z"]
     assert left == [], "orphaned workers"
 
 
@@ -210,7 +211,7 @@ def test_workers_leave_sigterm_to_the_master(tmp_path):
         os.kill(worker, signal.SIGTERM)
     time.sleep(1.0)
     assert process.poll() is None, process.communicate()[1]
-    assert all(open(f"/proc/{p}/stat").read().split()[2] != "Z" for p in workers)
+    assert all(Path(f"/proc/{p}/stat").read_text().split()[2] != "Z" for p in workers)
     process.send_signal(signal.SIGTERM)
     err = process.communicate(timeout=60)[1]
     assert process.returncode == 143, err

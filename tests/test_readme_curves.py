@@ -15,6 +15,7 @@ import glob
 import math
 import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -46,7 +47,7 @@ def table_after(lines, start, header_prefix):
 def milestone_tables() -> list:
     tables = []
     for readme in sorted(glob.glob(os.path.join(ROOT, "x*", "README.md"))):
-        lines = open(readme).read().splitlines()
+        lines = Path(readme).read_text().splitlines()
         for i, line in enumerate(lines):
             match = COMMAND.search(line)
             if match:
@@ -72,7 +73,7 @@ def test_every_experiment_with_a_curve_table_is_checked():
 def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, rows):
     levels = [float(level) for level in levels.split(",")]
     stats = load_stats(os.path.join(os.path.dirname(readme), stat_file))
-    passed = dict(zip(levels, first_passed(stats, levels)))
+    passed = dict(zip(levels, first_passed(stats, levels), strict=True))
     assert rows and all(float(row[0]) in passed for row in rows), "every level of the table is in the command"
     for row in rows:
         level, cell = float(row[0]), row[1]
@@ -98,7 +99,7 @@ HUMANOID_TABLES = {
 
 @pytest.mark.parametrize("header", sorted(HUMANOID_TABLES))
 def test_humanoid_step_tables_are_the_stat_rows(header):
-    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    lines = Path(os.path.join(HUMANOID, "README.md")).read_text().splitlines()
     rows = table_after(lines, 0, header)
     assert len(rows) >= 5
     stats = {seed: load_stats(os.path.join(HUMANOID, path)) for seed, path in HUMANOID_STATS.items()}
@@ -121,7 +122,7 @@ STRETCH_RUNS = {"seed 5": 5, "linear": "linear 1"}
 def test_humanoid_stretch_table_is_the_stat_rows():
     """Each stretch ends at its run's stat row, its speed is its own steps over its
     minutes, and each run's last stretch ends where its committed files do."""
-    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    lines = Path(os.path.join(HUMANOID, "README.md")).read_text().splitlines()
     rows = table_after(lines, 0, STRETCH_TABLE)
     stats = {run: load_stats(os.path.join(HUMANOID, HUMANOID_STATS[seed])) for run, seed in STRETCH_RUNS.items()}
     reached = {}   # run -> (stretches so far, steps at the end of the last)
@@ -172,7 +173,7 @@ def observation_count(folder: str) -> int:
 
 
 def test_humanoid_weight_size_table_is_the_centroids():
-    lines = open(os.path.join(HUMANOID, "README.md")).read().splitlines()
+    lines = Path(os.path.join(HUMANOID, "README.md")).read_text().splitlines()
     rows = table_after(lines, 0, WEIGHT_SIZE_TABLE)
     assert len(rows) >= 6
     for file, run, pairs, generations, worked_out, measured in rows:

@@ -15,8 +15,8 @@ except ImportError as err:
     pytest.skip(f"the rl extra is not installed ({err}); pip install torch==2.13.0 && "
                 f"pip install -e '.[rl]'", allow_module_level=True)
 
-from evorobotpy import rl
 from conftest import run_script
+from evorobotpy import rl
 from evorobotpy.errors import UsageError
 
 # PPO settings that solve CartPole-v1 in few steps (8 environments, short rollouts,

@@ -66,6 +66,7 @@ def test_plotrl_skips_rows_before_the_first_episode(tmp_path):
 def test_er_task_names_map_to_their_gymnasium_ids(tmp_path, monkeypatch):
     """ErDiscrim -> ErDiscrim-v0, registered when a provider module (ergym) is imported."""
     import gymnasium as gym
+
     from evorobotpy import envnames, rl
     (tmp_path / "fake_er_provider.py").write_text(
         "import gymnasium as gym\n"

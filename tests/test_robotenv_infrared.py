@@ -59,7 +59,7 @@ def test_activation_rises_monotonically_as_an_object_approaches(model, angles, w
     assert a[-1] > 0.6                       # strong near contact
     # strictly rising between 0 and the cap; the original reading holds its first row
     # for a wall nearer than initdist
-    held = (GAPS < INITDIST[model]) if (rows, what) == ("original", "wall") else np.zeros(GAPS.size, bool)
+    held = (INITDIST[model] > GAPS) if (rows, what) == ("original", "wall") else np.zeros(GAPS.size, bool)
     live = (a > 0.0) & (a < 1.0) & ~held
     rising = np.diff(a[live])
     assert rising.size > 5 and np.all(rising > 0.0)

@@ -4,6 +4,7 @@ import importlib.util
 import math
 import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,13 +24,13 @@ def load_calibration_module():
 
 
 def header_constants():
-    text = open(os.path.join(ENV_DIR, "ir_constants.h")).read()
+    text = Path(os.path.join(ENV_DIR, "ir_constants.h")).read_text()
     out = {}
     for robot in ("khepera", "marxbot"):
         body = text.split(f"kIr_{robot} = {{", 1)[1].split("};", 1)[0]
         rows = [[float(v) for v in row.split(",") if v.strip()]
                 for row in re.findall(r"\{([-0-9.eE+, ]+)\}", body)]
-        out[robot] = (rows[0], rows[1], dict(zip(("wall", "cylinder", "scylinder"), rows[2:5])))
+        out[robot] = (rows[0], rows[1], dict(zip(("wall", "cylinder", "scylinder"), rows[2:5], strict=True)))
     return out
 
 

@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from fake_policy import QuadraticPolicy
 from evorobotpy.config import from_options
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Adam, Salimans, centered_ranks
+from fake_policy import QuadraticPolicy
 
 
 def make_config(**adapt):

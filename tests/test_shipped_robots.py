@@ -10,6 +10,7 @@ the last column holds what they replay at since (each folder's README gives both
 import os
 import re
 import subprocess
+from pathlib import Path
 
 import pytest
 
@@ -51,7 +52,7 @@ def test_shipped_robot_replays_within_5_percent(folder, ini, seed, replay):
     path = os.path.join(ROOT, folder)
     if not os.path.exists(os.path.join(path, f"bestgS{seed}.npy")):
         pytest.fail(f"{folder} ships no bestgS{seed}.npy")
-    fit = open(os.path.join(path, f"S{seed}.fit")).read()
+    fit = Path(os.path.join(path, f"S{seed}.fit")).read_text()
     recorded = float(re.search(r"bestgfit (\S+)", fit).group(1)) if replay is None else replay
     result = run_es(["-f", ini, "-s", seed, "-t", f"bestgS{seed}.npy"], path, timeout=900)
     assert result.returncode == 0, result.stderr[-2000:]
@@ -88,7 +89,7 @@ def test_best_shipped_robot_reaches_the_originals_level_over_20_episodes(folder,
     ini, level, seed = ORIGINAL_LEVEL[folder]
     if seed is None:
         pytest.skip(f"{folder}: no shipped robot at the original's level ({level}) yet")
-    text = open(os.path.join(ROOT, folder, ini)).read()
+    text = Path(os.path.join(ROOT, folder, ini)).read_text()
     text, count = re.subn(r"(?m)^nttrials\s*=.*$", "nttrials = 20", text)
     assert count == 1, f"{ini} sets nttrials once"
     (tmp_path / "replay20.ini").write_text(text)

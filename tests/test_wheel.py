@@ -19,6 +19,7 @@ import subprocess
 import sys
 import textwrap
 import venv
+from pathlib import Path
 
 import pytest
 
@@ -74,7 +75,7 @@ def test_the_package_comes_from_the_venv_not_the_checkout(installed):
 
 
 def test_the_guide_network_example_runs(installed):
-    example = open(os.path.join(ROOT, "doc", "evonet.md")).read().split("```python\n")[1]
+    example = Path(os.path.join(ROOT, "doc", "evonet.md")).read_text().split("```python\n")[1]
     example = example.split("```")[0]
     out = run_in(installed, example + "\nprint(len(params), act.tolist())\n")
     size, outputs = out.split(" ", 1)
@@ -115,7 +116,7 @@ def test_ppo_trains_on_the_er_environments(installed):
 
 
 def tiny_cartpole(folder):
-    text = open(os.path.join(ROOT, "xcartpole", "cartpole.ini")).read()
+    text = Path(os.path.join(ROOT, "xcartpole", "cartpole.ini")).read_text()
     text = re.sub(r"(?m)^maxmsteps = .*$", f"maxmsteps = {CARTPOLE_BUDGET}", text)
     os.makedirs(folder)
     with open(os.path.join(folder, "cartpole.ini"), "w") as f:

@@ -142,13 +142,15 @@ def test_falling_terminates_when_the_body_drops_below_0_15_m():
 def test_balanced_episode_is_truncated_after_500_steps():
     env = gymnasium.make(CONTINUOUS)
     obs, _ = env.reset(seed=2)
-    for step in range(1, 501):
+    steps = 0
+    for _ in range(501):
         action = np.float32([np.clip(10.0 * obs[0] + 1.0 * obs[1], -1, 1)])  # a PD balancer
         obs, _, terminated, truncated, _ = env.step(action)
+        steps += 1
         assert not terminated
         if truncated:
             break
-    assert truncated and step == 500
+    assert truncated and steps == 500
     env.close()
 
 

@@ -32,7 +32,7 @@ def remez(degree, half_width, iterations=30, grid=4000):
         coeffs = [solution[j] for j in range(degree + 1)]
         error = abs(solution[degree + 1])
 
-        def rel(x):
+        def rel(x, coeffs=coeffs):
             return (mp.polyval(coeffs[::-1], x) - mp.e ** x) / mp.e ** x
 
         xs = [-half_width + 2 * half_width * k / grid for k in range(grid + 1)]

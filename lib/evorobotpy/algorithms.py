@@ -24,8 +24,8 @@ from evorobotpy import coevo2, coevo2_replay, replay
 from evorobotpy.cmaes import CMAES
 from evorobotpy.config import declaration_problem
 from evorobotpy.errors import UsageError
-from evorobotpy.options import Option
 from evorobotpy.optimizer import missing_members
+from evorobotpy.options import Option
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Salimans
 from evorobotpy.sss import SSS, HillClimber

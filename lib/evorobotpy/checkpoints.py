@@ -21,7 +21,7 @@ def read(path: str) -> dict:
     try:
         return dict(np.load(path, allow_pickle=False))
     except (OSError, ValueError) as err:
-        raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh")
+        raise UsageError(f"cannot read the checkpoint {path} ({err}); delete it to start afresh") from None
 
 
 def check_origin(ckpt: dict, path: str, algorithm: str, nparams: int) -> None:

@@ -239,7 +239,7 @@ class Coevo2(Run):
         accepted = [int(c) for c in order[:P] if c >= P]
         dropped = sorted((int(r) for r in order[P:] if r < P), key=lambda r: (score[r], r))
         gain = 0.0
-        for c, r in zip(accepted, dropped):
+        for c, r in zip(accepted, dropped, strict=True):
             theta, m, v, t = trained[c - P]
             row = self.row(side, r)
             self.genomes[row], self.m[row], self.v[row], self.adam_t[row] = theta, m, v, t

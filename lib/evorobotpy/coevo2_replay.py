@@ -15,12 +15,7 @@ import re
 
 import numpy as np
 
-from evorobotpy import coevo2
-from evorobotpy import display
-from evorobotpy import files
-from evorobotpy import evaluation, evaluators
-from evorobotpy import problems
-from evorobotpy import replay
+from evorobotpy import coevo2, display, evaluation, evaluators, files, problems, replay
 from evorobotpy.errors import UsageError
 
 USAGE = ("coevo2 test commands: -t P-<g>[-<k>] (render the best k predators against the best k "
@@ -134,7 +129,7 @@ def print_table(matrix, row_names, col_names, digits):
     width = max(digits + 3, max(len(c) for c in col_names) + 1)
     label = max(len(r) for r in row_names + ["mean"])
     print(" " * label + "".join(f"{c:>{width}}" for c in col_names) + f"{'mean':>{width + 2}}")
-    for name, values in zip(row_names, matrix):
+    for name, values in zip(row_names, matrix, strict=True):
         print(f"{name:<{label}}" + "".join(f"{x:>{width}.{digits}f}" for x in values)
               + f"{values.mean():>{width + 2}.{digits}f}")
     print(f"{'mean':<{label}}" + "".join(f"{x:>{width}.{digits}f}" for x in matrix.mean(axis=0))
@@ -160,7 +155,7 @@ def best_against_best(arena, args, g, k, render):
         results = arena.play(predators, prey)
         print_table(results, [f"pred{i}" for i in best_pred], [f"prey{j}" for j in best_prey], 4)
     stored = F[np.ix_(best_pred, best_prey)]
-    for a, b in zip(*np.nonzero(results != stored)):
+    for a, b in zip(*np.nonzero(results != stored), strict=True):
         print(f"warning: predator {best_pred[a]} against prey {best_prey[b]} gives "
               f"{results[a, b]:.4f}, the snapshot holds {stored[a, b]:.4f}")
     print(f"Average predator reward {results.mean():.4f} prey {1 - results.mean():.4f}")
@@ -174,7 +169,7 @@ def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
     try:
         for a, predator in enumerate(predators):
             for b, one_prey in enumerate(prey):
-                def watcher(trial, step, reward, total):
+                def watcher(trial, step, reward, total, a=a, b=b):
                     objs = None
                     if args.test == 1:
                         policy.env.render()

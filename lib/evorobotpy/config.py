@@ -17,7 +17,6 @@ from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 from evorobotpy.options import Option
 
-
 ADAPT_OPTIONS = [
     Option("environment", str, None, "problem name: a Gymnasium id, an evorobotpy/... id or an Er task"),
     Option("import", str, "", "Python module to import first, to register extra Gymnasium ids"),

@@ -18,6 +18,7 @@ is not woken for every batch.
 from __future__ import annotations
 
 import collections
+import contextlib
 import dataclasses
 import multiprocessing
 import multiprocessing.connection
@@ -134,7 +135,7 @@ def pack_jobs(jobs: Sequence[Job]) -> dict:
 def unpack_jobs(packed: dict) -> list[Job]:
     jobs = []
     columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["member"].tolist(),
-                  packed["collect"].tolist())
+                  packed["collect"].tolist(), strict=True)
     for i, (ntrials, seed, member, collect) in enumerate(columns):
         if i in packed["params"]:
             jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect))
@@ -291,7 +292,7 @@ def run_batches(policy, jobs, batches, context, scratch, next_batch, results) ->
         if k >= len(batches):
             return stats
         batch = batches[k]
-        for i, result in zip(batch, run_jobs(policy, [jobs[i] for i in batch], context, scratch)):
+        for i, result in zip(batch, run_jobs(policy, [jobs[i] for i in batch], context, scratch), strict=True):
             results[i] = (result.fitness, result.steps, result.seconds)
             if result.norm_stats is not None:
                 stats[i] = result.norm_stats
@@ -466,10 +467,8 @@ class ProcessEvaluator:
 
     def close(self) -> None:
         for connection in self.connections:
-            try:
+            with contextlib.suppress(BrokenPipeError, OSError):
                 connection.send(("stop",))
-            except (BrokenPipeError, OSError):
-                pass
         for process in self.processes:
             process.join(timeout=5)
             if process.is_alive():

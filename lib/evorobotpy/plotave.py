@@ -6,6 +6,7 @@ and writes the values, one per line, to <folder name>.st (for statistical tests)
 """
 import glob
 import os
+from pathlib import Path
 
 import numpy as np
 
@@ -13,7 +14,7 @@ from evorobotpy.errors import run_script
 
 
 def bestgfit(path):
-    tokens = open(path).read().split()
+    tokens = Path(path).read_text().split()
     return float(tokens[tokens.index("bestgfit") + 1])
 
 

@@ -50,7 +50,7 @@ def parse_numbers(text, flag, example):
     try:
         return [float(number) for number in text.split(",")]
     except ValueError:
-        raise ValueError(f"{flag} wants numbers separated by commas, like {example}, not {text!r}")
+        raise ValueError(f"{flag} wants numbers separated by commas, like {example}, not {text!r}") from None
 
 
 def first_passed(stats, levels):
@@ -76,7 +76,7 @@ def print_at(millions, paths):
         print(f"{path}: the first generation that ended at or after each step count")
         print(f"{'M steps':>10}{'steps':>14}{'bestgfit':>12}{'mean':>12}{'centroid':>12}")
         stopped = f"(stopped at {stats[-1, 0] / 1e6:.2f} M)" if len(stats) else "(no generation)"
-        for m, i in zip(millions, rows_at(stats, [m * 1e6 for m in millions])):
+        for m, i in zip(millions, rows_at(stats, [m * 1e6 for m in millions]), strict=True):
             if i is None:
                 print(f"{m:>10g}{stopped:>26}")
             else:
@@ -109,7 +109,7 @@ def main(argv):
     if len(argv) == 0:
         paths = stat_files(argv)
         colors = np.random.default_rng(1).random((len(paths), 3))
-        for path, color in zip(paths, colors):
+        for path, color in zip(paths, colors, strict=True):
             stats = load_stats(path)
             plt.plot(stats[:, 0], stats[:, 2], color=color, label=path)
         plt.title("post-evaluated fitness (bestgfit)")

@@ -42,7 +42,7 @@ class RayEvaluator:
 
             def run(self, batch):
                 results = run_jobs(self.policy, [job for _, job in batch], self.context, self.scratch)
-                return [(index, result) for (index, _), result in zip(batch, results)]
+                return [(index, result) for (index, _), result in zip(batch, results, strict=True)]
 
         self.actors = [Worker.remote(config) for _ in range(workers)]
 

@@ -69,7 +69,7 @@ def ray_colour(rec):
     """A ray's colour: from RAY_IDLE (nothing sensed) to the record's colour (activation 1)."""
     activation = min(1.0, max(0.0, float(rec[8])))
     full = record_colour(rec)
-    return tuple(int(round(i + activation * (f - i))) for i, f in zip(RAY_IDLE, full))
+    return tuple(int(round(i + activation * (f - i))) for i, f in zip(RAY_IDLE, full, strict=True))
 
 
 def round_length(limit):
@@ -285,7 +285,7 @@ class Canvas:
 
     def draw_bar_rows(self, ob, hidden, ac):
         """One labelled row of bars per group given: observation, hidden, action."""
-        for (label, y), values, colour in zip(BAR_ROWS, (ob, hidden, ac), (RED, GREY, BLUE)):
+        for (label, y), values, colour in zip(BAR_ROWS, (ob, hidden, ac), (RED, GREY, BLUE), strict=True):
             if values is None:
                 continue
             values = np.asarray(values, dtype=np.float64).reshape(-1)

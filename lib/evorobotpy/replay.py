@@ -8,9 +8,7 @@ import os
 
 import numpy as np
 
-from evorobotpy import display
-from evorobotpy import files
-from evorobotpy import seeding
+from evorobotpy import display, files, seeding
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 
@@ -74,8 +72,7 @@ def run(config, args) -> None:
     -t shows the world: the Gymnasium window (or its frames when recording), or for the
     Er tasks the world drawn by renderworld. -T shows the network's bars instead.
     """
-    from evorobotpy import problems
-    from evorobotpy import renderworld
+    from evorobotpy import problems, renderworld
     path = os.path.join(args.outdir, args.testfile) if args.testfile else None
     recorder = make_recorder(args.video) if args.video else None
     is_er = config.adapt.environment in ER_TASKS

@@ -43,8 +43,7 @@ import importlib.util
 import json
 import os
 
-from evorobotpy import display
-from evorobotpy import seeding
+from evorobotpy import display, seeding
 from evorobotpy.envnames import ER_TASKS, resolve_gym_id
 from evorobotpy.errors import UsageError, run_script
 

@@ -62,7 +62,7 @@ class StopRequests:
     def __init__(self) -> None:
         self.requested, self.previous = None, {}
 
-    def __enter__(self) -> "StopRequests":
+    def __enter__(self) -> StopRequests:
         if threading.current_thread() is threading.main_thread():
             for signum in self.SIGNALS:
                 if signal.getsignal(signum) is not signal.SIG_IGN:
@@ -81,7 +81,7 @@ class StopRequests:
             signal.signal(signum, handler)
         self.previous = {}
 
-    def stopped(self, run: "Run") -> StoppedOnRequest:
+    def stopped(self, run: Run) -> StoppedOnRequest:
         last = run.generation_count
         # es.py post-evaluates a generation with the next one's jobs, so the last line
         # printed (and the last row of the files) can be one generation behind
@@ -145,10 +145,10 @@ class Run(abc.ABC):
     def restore(self, ckpt: Mapping[str, Any]) -> None:
         """Back to the state of a checkpoint (whose common entries are read already)."""
 
-    def start(self) -> None:
+    def start(self) -> None:  # noqa: B027  (an optional hook: nothing to do by default)
         """A fresh run's first state (none is needed by default)."""
 
-    def finish(self) -> None:
+    def finish(self) -> None:  # noqa: B027  (an optional hook)
         """What the run does after its last generation, before its last files."""
 
     def finished(self) -> bool:

@@ -104,7 +104,7 @@ def initial_phis(tables):
 
 def fit_robot(robot, data_dir):
     """Least squares over all of a robot's tables: shared sensor angles, per-class constants."""
-    from scipy.optimize import least_squares   # only the fit needs SciPy, not the tests
+    from scipy.optimize import least_squares  # only the fit needs SciPy, not the tests
     names = sorted(set(TABLES[robot].values()))
     loaded = {nm: load_table(os.path.join(data_dir, nm + ".sample")) for nm in names}
     classes = [c for c in CLASSES if not (robot == "khepera" and c == "scylinder")]
@@ -179,7 +179,7 @@ def header_text(fits):
         for c in CLASSES:
             lines.append("        {" + ", ".join(f"{v:.9g}" for v in params[c]) + "},  // " + c)
         lines.append("    },")
-        lines.append("    {%.9g, %.9g, %d}," % rows)
+        lines.append(f"    {{{rows[0]:.9g}, {rows[1]:.9g}, {rows[2]:d}}},")
         lines.append("};")
         lines.append("")
     lines.append("}  // namespace evo")
@@ -200,7 +200,7 @@ def main(argv):
         print(f"  sensitivities " + " ".join(f"{v:.3f}" for v in sens))
         for c in CLASSES:
             pr = params[c]
-            print(f"  {c:9s} " + " ".join(f"{nm}={v:.4g}" for nm, v in zip(PARAM_NAMES, pr))
+            print(f"  {c:9s} " + " ".join(f"{nm}={v:.4g}" for nm, v in zip(PARAM_NAMES, pr, strict=True))
                   + f"  (aperture {np.degrees(pr[4]):.1f} deg)  RMS {errors[c][0]:.4f} max {errors[c][1]:.4f}")
     if write:
         with open(os.path.join(HERE, "ir_constants.h"), "w") as f:

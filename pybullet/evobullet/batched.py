@@ -89,7 +89,7 @@ class RobotQueries:
             positions[row] = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]
         for body, (rows, links) in self.part_rows.items():
             states = pybullet.getLinkStates(body, links, physicsClientId=self.client)
-            for row, state in zip(rows, states):
+            for row, state in zip(rows, states, strict=True):
                 positions[row] = state[0]
         return np.array(positions)
 

@@ -143,7 +143,7 @@ class EvolutionStepMixin:
 
     def feet_on_ground(self):
         """Names of the robot's tracked parts that touch the ground now."""
-        return [name for name, contact in zip(self.robot.foot_list, self.robot.feet_contact) if contact]
+        return [name for name, contact in zip(self.robot.foot_list, self.robot.feet_contact, strict=True) if contact]
 
     def _update_feet_contact(self):
         client = self._p._client

@@ -128,8 +128,8 @@ def scene_bounds(client, bodies):
 def render_picture(client, bodies):
     """Height x width x 3 bytes of the scene seen from the front and slightly above."""
     low, high = scene_bounds(client, bodies)
-    centre = [(a + b) / 2 for a, b in zip(low, high)]
-    extent = max(b - a for a, b in zip(low, high))
+    centre = [(a + b) / 2 for a, b in zip(low, high, strict=True)]
+    extent = max(b - a for a, b in zip(low, high, strict=True))
     width, height = PICTURE_SIZE
     view = pybullet.computeViewMatrixFromYawPitchRoll(centre, 1.2 * extent + 0.5, 30.0, -20.0, 0.0, 2,
                                                       physicsClientId=client)

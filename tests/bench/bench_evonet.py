@@ -67,7 +67,7 @@ def main():
         n, buffers = build(nin, nhid, nout, net_type)
         update = n.updateNet
 
-        def python_loop(k):
+        def python_loop(k, update=update):
             for _ in range(k):
                 update()
 

@@ -27,8 +27,7 @@ import time
 
 import numpy as np
 
-from evorobotpy import config as configuration
-from evorobotpy import evaluation, evaluators, problems
+from evorobotpy import config as configuration, evaluation, evaluators, problems
 from evorobotpy.runner import Runner
 from evorobotpy.salimans import Salimans
 
