@@ -85,9 +85,9 @@ def describe_options(algorithms: Mapping[str, Sequence[Option]] | None = None) -
     for section, options in SECTIONS.items():
         lines.append(f"[{section}]")
         lines += [option_line(o) for o in options]
-    for name, options in (algorithms or {}).items():
-        lines.append(f"[ADAPT] of algo = {name}" + ("" if options else ": none of its own"))
-        lines += [option_line(o) for o in options]
+    for name, own in (algorithms or {}).items():
+        lines.append(f"[ADAPT] of algo = {name}" + ("" if own else ": none of its own"))
+        lines += [option_line(o) for o in own]
     if algorithms is None:
         lines.append("[ADAPT] of algo = module:Class (an optimizer of your own): es.py -a module:Class lists them")
     for task, options in task_options().items():
@@ -192,6 +192,7 @@ def read(path: str) -> configparser.ConfigParser:
 def algo_of(source: configparser.ConfigParser | Mapping[str, object]) -> str:
     """The [ADAPT] algo of a parsed .ini file, or of keyword options, before they are
     validated (the algorithm says which options they may hold)."""
+    value: object
     if isinstance(source, configparser.ConfigParser):
         value = source.get("ADAPT", "algo", fallback=None)
     else:

@@ -29,9 +29,10 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from multiprocessing import resource_tracker, shared_memory
-from typing import TYPE_CHECKING, Protocol
+from multiprocessing.connection import Connection
+from typing import TYPE_CHECKING, Any, NoReturn, Protocol, cast
 
 import numpy as np
 
@@ -40,6 +41,7 @@ from evorobotpy.errors import UsageError
 from evorobotpy.policy import Collect
 
 if TYPE_CHECKING:
+    from evorobotpy.config import Config
     from evorobotpy.interface import MirroredPairs
 
 
@@ -152,10 +154,10 @@ class SharedArray:
     asked for), which workers open by name: the generation's perturbation matrix, read
     by the workers, and its results, written by them."""
 
-    def __init__(self):
-        self.block = None
+    def __init__(self) -> None:
+        self.block: shared_memory.SharedMemory | None = None
 
-    def array(self, shape: tuple) -> tuple:
+    def array(self, shape: tuple) -> tuple[np.ndarray, tuple[str, tuple]]:
         """(the array, (name, shape) for the workers)."""
         nbytes = 8 * int(np.prod(shape))
         if self.block is None or self.block.size < nbytes:
@@ -163,7 +165,7 @@ class SharedArray:
             self.block = shared_memory.SharedMemory(create=True, size=max(nbytes, 8))
         return np.ndarray(shape, dtype=np.float64, buffer=self.block.buf), (self.block.name, shape)
 
-    def publish(self, values: np.ndarray) -> tuple:
+    def publish(self, values: np.ndarray) -> tuple[str, tuple]:
         """A copy of `values` in the block; (name, shape) for the workers."""
         array, ref = self.array(values.shape)
         array[...] = values
@@ -179,8 +181,9 @@ class SharedArray:
 class SharedArrayView:
     """A worker's view of one of the master's SharedArray blocks."""
 
-    def __init__(self):
-        self.block, self.name = None, None
+    def __init__(self) -> None:
+        self.block: shared_memory.SharedMemory | None = None
+        self.name: str | None = None
 
     def view(self, name: str, shape: tuple, writeable: bool = False) -> np.ndarray:
         if name != self.name:
@@ -189,6 +192,7 @@ class SharedArrayView:
             # block once, when the master does
             self.block = shared_memory.SharedMemory(name=name)
             self.name = name
+        assert self.block is not None
         array = np.ndarray(shape, dtype=np.float64, buffer=self.block.buf)
         array.flags.writeable = writeable
         return array
@@ -221,7 +225,7 @@ class WorkerError(UsageError):
     """A worker process failed; the run stops with its last checkpoint intact."""
 
 
-def worker_cores(workers: int) -> list:
+def worker_cores(workers: int) -> list[int] | list[None]:
     """The core each worker is pinned to, or Nones when there are more workers than cores.
     A worker that stays on its core keeps its caches: on a 2-core machine, two pinned
     workers ran xdiscrim about 10% faster than two the scheduler moved around."""
@@ -231,7 +235,7 @@ def worker_cores(workers: int) -> list:
     return cores[:workers] if workers <= len(cores) else [None] * workers
 
 
-def next_message(connection, master: int) -> tuple:
+def next_message(connection: Connection, master: int) -> tuple:
     """The master's next message; EOFError once the master has died. (A forked worker
     holds copies of other workers' pipe ends, so a killed master's pipes may never read
     as closed: its process id is checked as well.)"""
@@ -241,7 +245,8 @@ def next_message(connection, master: int) -> tuple:
     return connection.recv()
 
 
-def _worker_main(connection, config, core, next_batch, master):
+def _worker_main(connection: Connection, config: Config, core: int | None, next_batch: Any,
+                 master: int) -> None:
     """A worker's life: `core` to pin it to (or None), `next_batch` the shared counter of
     batches taken, `master` the master's process id."""
     # Ctrl-C, and a SIGTERM sent to the process group (kill -- -pgid, a job manager),
@@ -257,10 +262,10 @@ def _worker_main(connection, config, core, next_batch, master):
         while True:
             message = next_message(connection, master)
             if message[0] == "run":
-                _, packed, batches, results = message
+                _, packed, batches, (results, shape) = message
                 jobs = unpack_jobs(packed)
                 stats = run_batches(policy, jobs, batches, context, scratch, next_batch,
-                                    results_view.view(*results, writeable=True))
+                                    results_view.view(results, shape, writeable=True))
                 connection.send(("done", stats))
             elif message[0] == "context":
                 context, noise = message[1], message[2]
@@ -279,12 +284,13 @@ def _worker_main(connection, config, core, next_batch, master):
         results_view.close()
 
 
-def run_batches(policy, jobs, batches, context, scratch, next_batch, results) -> dict:
+def run_batches(policy: Rollouts, jobs: list[Job], batches: list[list[int]], context: Context,
+                scratch: Scratch, next_batch: Any, results: np.ndarray) -> dict[int, tuple]:
     """Take the evaluation's batches one at a time, whichever is next (`next_batch`: the
     counter all workers share), until none is left; each job's fitness, steps and
     seconds go to its row of `results`, and the normalisation statistics it gathered
     (rare: 1 episode in 100) are returned by job index."""
-    stats = {}
+    stats: dict[int, tuple] = {}
     while True:
         with next_batch.get_lock():
             k = next_batch.value
@@ -310,23 +316,24 @@ class Batches:
     long one, and short episodes still travel many to a message.
     """
 
-    def __init__(self, jobs, workers):
+    def __init__(self, jobs: Sequence[Job], workers: int) -> None:
         typical = collections.Counter(job.ntrials for job in jobs).most_common(1)[0][0]
         self.long = [i for i, job in enumerate(jobs) if job.ntrials > typical]
         self.rest = [i for i, job in enumerate(jobs) if job.ntrials <= typical]
         self.jobs, self.workers, self.start = jobs, workers, 0
         self.remaining = sum(jobs[i].ntrials for i in self.rest)
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.long) or self.start < len(self.rest)
 
-    def next(self) -> tuple:
+    def next(self) -> tuple[list[tuple[int, Job]], int]:
         """(batch of (index, job), places it takes in a worker)."""
         if self.long:
             index = self.long.pop(0)
             return [(index, self.jobs[index])], HELD_BATCHES
         target = self.remaining / (2 * self.workers)
-        batch, episodes = [], 0
+        batch: list[tuple[int, Job]] = []
+        episodes = 0
         while self.start < len(self.rest):
             index = self.rest[self.start]
             if batch and episodes + self.jobs[index].ntrials > target:
@@ -338,7 +345,7 @@ class Batches:
         return batch, 1
 
 
-def batch_plan(jobs: list, workers: int) -> list:
+def batch_plan(jobs: Sequence[Job], workers: int) -> list[list[int]]:
     """The batches of `jobs` (lists of job indices) in the order workers take them."""
     batches, plan = Batches(jobs, workers), []
     while batches:
@@ -346,18 +353,19 @@ def batch_plan(jobs: list, workers: int) -> list:
     return plan
 
 
-def dispatch(jobs: list, workers: int, give, returned) -> list:
+def dispatch(jobs: Sequence[Job], workers: int, give: Callable[[int, list[tuple[int, Job]]], None],
+             returned: Callable[[list[int]], tuple[int, list[tuple[int, Any]]]]) -> list:
     """Run `jobs` on `workers` workers: give(worker, batch) hands a batch over and
     returned(busy workers) waits for one batch back. A worker holds up to two batches,
     so it never waits for the master between them; a long job's batch fills both of its
     places. Results come back in job order."""
     if not jobs:
         return []
-    results = [None] * len(jobs)
+    results: list = [None] * len(jobs)
     batches = Batches(jobs, workers)
-    held = [collections.deque() for _ in range(workers)]   # places taken, per batch held
+    held: list[collections.deque[int]] = [collections.deque() for _ in range(workers)]  # places taken, per batch
 
-    def fill(worker):
+    def fill(worker: int) -> None:
         while sum(held[worker]) < HELD_BATCHES and batches:
             batch, places = batches.next()
             give(worker, batch)
@@ -395,13 +403,14 @@ class ProcessEvaluator:
     says once that it is done: the master does not wake up, and take a core from a
     worker, for every batch."""
 
-    def __init__(self, config, workers):
-        context = multiprocessing.get_context(start_method())
+    def __init__(self, config: Config, workers: int) -> None:
+        context: Any = multiprocessing.get_context(start_method())
         # started now, so that forked workers inherit it rather than start their own,
         # which would unlink the shared arrays when a worker exits
         resource_tracker.ensure_running()
         self.next_batch = context.Value("q", 0)
-        self.connections, self.processes = [], []
+        self.connections: list[Connection] = []
+        self.processes: list[multiprocessing.process.BaseProcess] = []
         for core in worker_cores(workers):
             mine, theirs = context.Pipe()
             process = context.Process(target=_worker_main,
@@ -420,7 +429,7 @@ class ProcessEvaluator:
             context = dataclasses.replace(context, family=family.with_noise(None))
         self._send_all(("context", context, noise))
 
-    def _send_all(self, message):
+    def _send_all(self, message: tuple) -> None:
         """One pickling for every worker."""
         blob = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
         for worker, connection in enumerate(self.connections):
@@ -429,7 +438,7 @@ class ProcessEvaluator:
             except (BrokenPipeError, ConnectionResetError, EOFError):
                 self._failed(worker)
 
-    def _failed(self, worker, detail=None):
+    def _failed(self, worker: int, detail: str | None = None) -> NoReturn:
         process = self.processes[worker]
         process.join(timeout=1)
         reason = detail or f"exit code {process.exitcode}"
@@ -437,23 +446,24 @@ class ProcessEvaluator:
         raise WorkerError(f"worker {worker} died ({reason}); the run stopped, its last checkpoint "
                           f"is kept: run the same command to resume")
 
-    def run(self, jobs: list) -> list:
+    def run(self, jobs: Sequence[Job]) -> list[Result]:
         if not jobs:
             return []
         results, ref = self.results.array((len(jobs), RESULT_COLUMNS))
         self.next_batch.value = 0
         self._send_all(("run", pack_jobs(jobs), batch_plan(jobs, len(self.connections)), ref))
-        stats = {}
+        stats: dict[int, tuple] = {}
         for worker_stats in self._all_done():
             stats.update(worker_stats)
         return [Result(float(fitness), int(steps), stats.get(i), float(seconds))
                 for i, (fitness, steps, seconds) in enumerate(results.tolist())]
 
-    def _all_done(self) -> list:
+    def _all_done(self) -> list[dict[int, tuple]]:
         """The statistics each worker gathered, once all have said they are done."""
         waiting, gathered = dict(enumerate(self.connections)), []
         while waiting:
-            for connection in multiprocessing.connection.wait(list(waiting.values())):
+            ready = cast("list[Connection]", multiprocessing.connection.wait(list(waiting.values())))
+            for connection in ready:
                 worker = self.connections.index(connection)
                 try:
                     message = connection.recv()

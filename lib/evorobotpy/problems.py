@@ -13,7 +13,7 @@ from evorobotpy.errors import UsageError
 from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
 
 
-def make_policy(config, render_mode: str = None):   # -> a policy of evorobotpy.policy
+def make_policy(config, render_mode: str | None = None):   # -> a policy of evorobotpy.policy
     """Build the environment named in `config` and the policy that runs it."""
     name = config.adapt.environment
     if name in ER_TASKS:

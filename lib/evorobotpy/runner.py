@@ -16,7 +16,7 @@ under generation t+1's normalisation vector (doc/parallel.md).
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,6 +26,7 @@ from evorobotpy.config import Config
 from evorobotpy.errors import UsageError
 from evorobotpy.evaluation import Evaluator, Job
 from evorobotpy.interface import Candidates
+from evorobotpy.optimizer import Optimizer
 from evorobotpy.policy import Collect
 from evorobotpy.runs import Run, RunPolicy
 
@@ -35,12 +36,12 @@ CANDIDATE_MEMBERS = ("size", "center", "parameters", "episodes", "workers_rebuil
 
 # --- what an optimizer hands the runner, checked so that a mistake in a user's optimizer
 # is one line that names it (exit 2), before a worker or a checkpoint stumbles on it
-def method_name(optimizer: object, method: str) -> str:
+def method_name(optimizer: Optimizer, method: str) -> str:
     cls = type(optimizer)
     return f"{cls.__module__}.{cls.__qualname__}.{method}()"
 
 
-def checked_candidates(optimizer: object, ask: object, nparams: int) -> Candidates:
+def checked_candidates(optimizer: Optimizer, ask: Any, nparams: int) -> Candidates:
     """`ask`, what optimizer.ask returned, if it is candidates for `nparams` parameters."""
     if not all(hasattr(ask, member) for member in CANDIDATE_MEMBERS):
         what = f"an array of shape {ask.shape}" if isinstance(ask, np.ndarray) else f"{type(ask).__name__}"
@@ -52,7 +53,7 @@ def checked_candidates(optimizer: object, ask: object, nparams: int) -> Candidat
     return ask
 
 
-def checked_figures(optimizer: object, figures: object, known: dict) -> dict:
+def checked_figures(optimizer: Optimizer, figures: Any, known: dict) -> dict:
     """`figures`, what optimizer.tell returned, if its line and statS row can be made from
     them and the `known` figures of the generation."""
     if not isinstance(figures, dict) or not all(
@@ -72,7 +73,7 @@ def checked_figures(optimizer: object, figures: object, known: dict) -> dict:
     return figures
 
 
-def checked_state(optimizer: object, state: object, taken: dict) -> dict:
+def checked_state(optimizer: Optimizer, state: Any, taken: Mapping[str, Any]) -> dict:
     """`state`, what optimizer.state returned, if a checkpoint can hold it beside the
     `taken` entries: names of its own, numeric arrays and strings."""
     who = method_name(optimizer, "state")
@@ -117,14 +118,14 @@ class Runner(Run):
         return self.optimizer.header()
 
     # --- evaluation --------------------------------------------------------------------
-    def evaluate(self, jobs: list) -> np.ndarray:
+    def evaluate(self, jobs: Sequence[Job]) -> np.ndarray:
         """Fitness of each job, in order; counts steps and gathers normalisation statistics.
         A post-evaluation still pending runs first, with these jobs."""
-        waiting = self.pending is not None and self.pending[1] is not None
-        if waiting:
-            jobs = [self.post_evaluation_job(self.pending[1])] + list(jobs)
+        queued = None if self.pending is None else self.pending[1]
+        if queued is not None:
+            jobs = [self.post_evaluation_job(queued), *jobs]
         results = self.evaluator.run(jobs)
-        if waiting:
+        if queued is not None:
             self.fold(results[0])
             self.finish_pending(results[0].fitness)
             results = results[1:]
@@ -168,11 +169,11 @@ class Runner(Run):
                 self.consider_best(fitness[i], ask.parameters(i, out=candidate))
         best = int(np.argmax(fitness))
         centroid = float("nan")
-        if len(results) > ask.size:
+        if ask.center is not None and len(results) > ask.size:
             centroid = results[ask.size]
             self.consider_best(centroid, ask.center)
-        queued = self.post_evaluation_candidate(
-            ask.center if centroid > fitness[best] else ask.parameters(best, out=candidate))
+        queued = self.post_evaluation_candidate(   # the centre if it was evaluated and did better
+            ask.center if ask.center is not None and centroid > fitness[best] else ask.parameters(best, out=candidate))
         figures = dict(centroid=centroid, bestsam=float(fitness[best]), avg=float(fitness.mean()))
         figures.update(checked_figures(self.optimizer, self.optimizer.tell(fitness), figures))
         if self.optimizer.center is not None:
