@@ -127,23 +127,34 @@ def test_python_m_evorobotpy_is_es_py(workdir):
     assert bad.returncode == 2 and bad.stderr == "es.py: error: the .ini file missing.ini does not exist\n"
 
 
-TYPED_MODULES = ("api", "config", "optimizer", "runner", "algorithms", "evaluation", "evaluators",
-                 "files", "seeding", "errors", "envnames", "runs", "openai_es", "salimans", "sss",
-                 "cmaes", "policy", "replay", "cli")
+NOT_ANNOTATED = {"renderworld.py"}   # the drawing code: not part of the API doc/api.md lists
 
 
-def test_the_public_api_has_type_hints():
-    """Every public function and method of the modules a researcher imports says what it
-    returns and takes (evaluators, policies and configs are duck-typed: a comment may
-    say it instead of an annotation)."""
+def unannotated(path):
+    """The public functions and methods of the module at `path` (and the constructors of its
+    public classes) that leave a parameter or their result without a type."""
     missing = []
-    for name in TYPED_MODULES:
-        path = os.path.join(PACKAGE, name + ".py")
-        lines = Path(path).read_text().splitlines()
-        for node in ast.walk(ast.parse("\n".join(lines))):
-            if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
-                commented = "# ->" in lines[node.lineno - 1] or "# ->" in lines[node.body[0].lineno - 2]
-                if node.returns is None and not commented:
-                    missing.append(f"{name}.{node.name}")
-    # closures inside functions (callbacks) are not API
-    assert [m for m in missing if m.split(".")[1] not in ("report", "watcher", "append", "fill")] == []
+
+    def check(function, where):
+        a = function.args
+        params = [p for p in (*a.posonlyargs, *a.args, *a.kwonlyargs, a.vararg, a.kwarg)
+                  if p is not None and p.arg not in ("self", "cls")]
+        if any(p.annotation is None for p in params) or (function.returns is None and function.name != "__init__"):
+            missing.append(where + function.name)
+
+    for node in ast.parse(Path(path).read_text()).body:
+        if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+            check(node, "")
+        elif isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and (not item.name.startswith("_") or item.name == "__init__"):
+                    check(item, node.name + ".")
+    return missing
+
+
+def test_every_public_function_is_annotated():
+    """Every public function and method says what it takes and returns (closures inside
+    functions, callbacks, are not API)."""
+    missing = {name: unannotated(os.path.join(PACKAGE, name)) for name in sorted(os.listdir(PACKAGE))
+               if name.endswith(".py") and name not in NOT_ANNOTATED}
+    assert {name: functions for name, functions in missing.items() if functions} == {}

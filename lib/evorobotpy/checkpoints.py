@@ -5,16 +5,18 @@ and the lines it prints.
 A checkpoint is one .npz written atomically after every generation; a run killed at
 any moment resumes from the last one and gives the files an uninterrupted run gives.
 """
+from __future__ import annotations
+
 import json
 import os
 
 import numpy as np
 
-from evorobotpy.config import SECTIONS
+from evorobotpy.config import SECTIONS, Config
 from evorobotpy.errors import UsageError
 
 
-def read(path: str) -> dict:
+def read(path: str) -> dict | None:
     """The checkpoint's arrays, or None if there is none; UsageError if unreadable."""
     if not os.path.exists(path):
         return None
@@ -39,7 +41,7 @@ NEUTRAL_OPTIONS = {"workers", "backend", "ray_address", "saveeach", "saveeachg",
                    "import", "maxmsteps", "generations"}
 
 
-def option_defaults(config) -> dict:
+def option_defaults(config: Config) -> dict:
     """{section: {option: default}} of the options of `config`'s .ini file: the table's,
     and its algorithm's own in [ADAPT]."""
     defaults = {section: {o.name: o.default for o in options} for section, options in SECTIONS.items()}
@@ -47,7 +49,7 @@ def option_defaults(config) -> dict:
     return defaults
 
 
-def options_of(config) -> dict:
+def options_of(config: Config) -> dict:
     """{section: {option: value}} of the options that shape a run's numbers."""
     record = {section: {name: getattr(config, section.lower()).values[name.lower()]
                         for name in names if name.lower() not in NEUTRAL_OPTIONS}
@@ -56,12 +58,12 @@ def options_of(config) -> dict:
     return record
 
 
-def recorded_options(config) -> np.ndarray:
+def recorded_options(config: Config) -> np.ndarray:
     """options_of(config) as JSON text, for the checkpoint."""
     return np.array(json.dumps(options_of(config), sort_keys=True))
 
 
-def option_differences(ckpt: dict, config) -> list:
+def option_differences(ckpt: dict, config: Config) -> list[str]:
     """'[SECTION] name = A there, B here' for each option that the checkpoint records
     with a value A other than `config`'s B. An option it does not record (one added to
     es.py after it was written) counts as having its default; [TASK] entries as unset."""
@@ -82,11 +84,11 @@ def option_differences(ckpt: dict, config) -> list:
     return differences
 
 
-def _ini_text(value) -> str:
+def _ini_text(value: object) -> str:
     return str(int(value)) if isinstance(value, bool) else f"{value}"
 
 
-def check_options(ckpt: dict, path: str, config) -> None:
+def check_options(ckpt: dict, path: str, config: Config) -> None:
     """UsageError if the checkpoint was written with other options than `config`'s."""
     differences = option_differences(ckpt, config)
     if differences:

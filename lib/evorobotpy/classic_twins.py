@@ -10,7 +10,10 @@ before every episode, in case a script changed one), no rendering, and no wrappe
 those that never change a number (the time limit is read from its wrapper). Anything
 else runs in Gymnasium.
 """
+from __future__ import annotations
+
 import math
+from typing import Any
 
 import numpy as np
 
@@ -41,21 +44,21 @@ NEUTRAL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
 class ClassicTwin:
     """Runs a policy's episodes of one environment in its compiled twin."""
 
-    def __init__(self, env, task, time_limit, defaults):
+    def __init__(self, env: Any, task: Any, time_limit: int | None, defaults: dict) -> None:
         self.env, self.task, self.time_limit, self.defaults = env, task, time_limit, defaults
 
     def applies(self) -> bool:
         """Whether the environment still has the constants compiled into the twin."""
         return has_defaults(self.env.unwrapped, self.defaults)
 
-    def attach(self, net, ob: np.ndarray, ac: np.ndarray) -> None:
+    def attach(self, net: Any, ob: np.ndarray, ac: np.ndarray) -> None:
         """The network's input and output buffers become the twin's observation and action."""
         self.task.copyObs(ob)
         self.task.copyAct(ac)
         self.task.copyDone(np.zeros(1, dtype=np.int32))
         self.net = net
 
-    def episode(self, first_obs, maxsteps: int) -> tuple:
+    def episode(self, first_obs: np.ndarray, maxsteps: int) -> tuple[float, int]:
         """(return, steps) of the episode that Gymnasium's reset just started."""
         if self.time_limit is not None:
             maxsteps = min(maxsteps, self.time_limit)
@@ -66,7 +69,7 @@ class ClassicTwin:
         return total, steps
 
 
-def twin_for(env):   # -> ClassicTwin or None
+def twin_for(env: Any) -> ClassicTwin | None:
     """The compiled twin of `env` (as gym.make returned it), or None if it has none."""
     core = env.unwrapped
     cls = type(core)
@@ -89,5 +92,5 @@ def twin_for(env):   # -> ClassicTwin or None
     return ClassicTwin(env, ClassicTwinTask(TWIN_NAMES[cls.__name__]), time_limit, defaults)
 
 
-def has_defaults(core, defaults: dict) -> bool:
+def has_defaults(core: Any, defaults: dict) -> bool:
     return all(getattr(core, name, None) == value for name, value in defaults.items())

@@ -7,12 +7,15 @@ default 4 + 3 ln N when sampleSize = 0. Initial step size: noiseStdDev. Beyond 1
 parameters the covariance is kept diagonal (sep-CMA-ES): a full one would cost O(N^2)
 memory and O(N^3) time per update.
 """
+from __future__ import annotations
+
 import pickle
 from collections.abc import Mapping
 
 import numpy as np
 
 from evorobotpy import seeding
+from evorobotpy.config import Config
 from evorobotpy.optimizer import Optimizer, Rows
 
 FULL_COVARIANCE_LIMIT = 1000
@@ -21,10 +24,10 @@ FULL_COVARIANCE_LIMIT = 1000
 class SeededNormal:
     """cma's sampler, drawing from a generator seeded by the run (picklable with it)."""
 
-    def __init__(self, seed):
+    def __init__(self, seed: int) -> None:
         self.rng = seeding.generator(seed, seeding.MUTATION)
 
-    def __call__(self, *shape):
+    def __call__(self, *shape: int) -> np.ndarray:
         return self.rng.standard_normal(shape)
 
 
@@ -32,7 +35,7 @@ class CMAES(Optimizer):
     name = "CMAES"
     summary = "centroid {centroid:.2f} bestsam {bestsam:.2f} avg {avg:.2f} sigma {sigma:.4f}"
 
-    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+    def __init__(self, center: np.ndarray, config: Config, seed: int) -> None:
         import cma
         super().__init__(center, config, seed)
         size = config.adapt.samplesize

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -43,7 +43,7 @@ MOMENTS_EVERY = 10     # Adam moments are saved with every tenth snapshot (and t
 CSV_COLUMNS = ["generation", "steps", "side", "popfit", "local", "accepted", "gain", "weights"]
 
 
-def check_config(config):
+def check_config(config: Config) -> None:
     """coevo2 needs two robots with their own networks and no shared normalisation."""
     a = config.adapt
     if a.nrobots != 2 or a.heterogeneous != 1:
@@ -54,17 +54,17 @@ def check_config(config):
                          f"networks share no normalisation); set normalize = 0")
 
 
-def match_seed(seed):
+def match_seed(seed: int) -> int:
     """The episode seed of every match of a run (and of its test commands)."""
     return seeding.derive(seed, seeding.MATCHES)
 
 
-def match_jobs(episode_seed, predators, prey):
+def match_jobs(episode_seed: int, predators: Sequence[np.ndarray], prey: Sequence[np.ndarray]) -> list[Job]:
     """One job per (predator, prey) pair, predator-major."""
     return [Job(1, episode_seed, params=np.concatenate([x, y])) for x in predators for y in prey]
 
 
-def select_competitors(profiles, count, first):
+def select_competitors(profiles: np.ndarray, count: int, first: int) -> list[int]:
     """Indices of `count` opponents: `first`, then repeatedly the one not yet chosen whose
     profile (row of `profiles`) has the largest summed L1 distance to the chosen ones.
     Ties, all-zero distances included, go to the lowest index."""
@@ -133,19 +133,19 @@ class Coevo2(Run):
         self.adam_t = np.array(ckpt["adam_t"])
         self.F = np.array(ckpt["fitness_matrix"])
 
-    def row(self, side, i):
+    def row(self, side: int, i: int) -> int:
         return side * self.popsize + i
 
-    def population(self, side):
+    def population(self, side: int) -> np.ndarray:
         return self.genomes[side * self.popsize:(side + 1) * self.popsize]
 
-    def scores(self, side):
+    def scores(self, side: int) -> np.ndarray:
         """F from `side`'s point of view: rows its members (residents, then candidates),
         columns the opponents (residents, then candidates)."""
         return self.F if side == PREDATORS else 1.0 - self.F.T
 
     # --- matches -----------------------------------------------------------------------
-    def play(self, side, players, opponents):
+    def play(self, side: int, players: Sequence[np.ndarray], opponents: Sequence[np.ndarray]) -> np.ndarray:
         """Result of each player (a genotype half of `side`) against each opponent, from
         the players' point of view: a len(players) x len(opponents) matrix."""
         if side == PREDATORS:
@@ -156,7 +156,7 @@ class Coevo2(Run):
         return 1.0 - F.T
 
     # --- one generation ----------------------------------------------------------------
-    def generation(self):
+    def generation(self) -> dict:
         g, P = self.generation_count, self.popsize
         side = PREDATORS if g % 2 == 1 else PREY
         self.begin_generation()
@@ -188,13 +188,13 @@ class Coevo2(Run):
         row = [self.steps, s["side"], s["popfit"], s["local"], s["accepted"], s["gain"], s["weights"]]
         return row, f"{self.progress(t)} {self.summary(s)}"
 
-    def select_competitors(self, side, rng):
+    def select_competitors(self, side: int, rng: np.random.Generator) -> list[int]:
         """Diverse opponents: each opponent's profile is its results against the residents."""
         profiles = self.scores(side)[:self.popsize, :self.popsize].T
         first = int(rng.integers(self.popsize))
         return select_competitors(profiles, self.selsize, first)
 
-    def learn(self, side, learner, competitors, g, slot):
+    def learn(self, side: int, learner: int, competitors: list[int], g: int, slot: int) -> tuple[tuple, float, float]:
         """esiterations ES steps of `learner` against `competitors`, on a copy of its vector
         and moments. Returns ((vector, m, v, t), mean result before, mean result after)."""
         B, sigma = self.pairs, self.sigma
@@ -220,7 +220,7 @@ class Coevo2(Run):
         after = self.play(side, [theta], opponents)[0]
         return (theta, adam.m, adam.v, adam.t), float(before.mean()), float(after.mean())
 
-    def post_evaluate_learners(self, side, thetas):
+    def post_evaluate_learners(self, side: int, thetas: list[np.ndarray]) -> None:
         """Each trained learner against every opponent: the candidates' rows/columns of F."""
         P = self.popsize
         results = self.play(side, thetas, self.population(1 - side))
@@ -229,7 +229,7 @@ class Coevo2(Run):
         else:
             self.F[:P, P:P + len(thetas)] = 1.0 - results.T
 
-    def replace(self, side, trained):
+    def replace(self, side: int, trained: list[tuple]) -> tuple[int, float]:
         """The popsize best of residents and candidates (mean result against all opponents)
         stay; each candidate among them, best first, overwrites the worst resident left out.
         Ties go to residents. Returns (candidates accepted, mean gain per learner)."""
@@ -284,7 +284,7 @@ class Coevo2(Run):
         figures go to statS<s>.csv, as every run's)."""
         self.save_snapshot(self.generation_count, moments=True)
 
-    def save_snapshot(self, g, moments=None):
+    def save_snapshot(self, g: int, moments: bool = False) -> None:
         """S<s>G<g>.npy (2 popsize x n: predators then prey), S<s>FitG<g>.npy (F) and, every
         tenth snapshot, S<s>G<g>m.npy / v.npy (Adam moments)."""
         files.save_npy(self.path(f"S{{s}}G{g}.npy"), self.genomes)

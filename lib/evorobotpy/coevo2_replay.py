@@ -10,20 +10,29 @@ The snapshots S<s>G<g>.npy / S<s>FitG<g>.npy are read from the -d folder; the ma
 use the run's episode seed, so they give back the stored matrix exactly. Predator
 results are the predator's reward; a prey's result is 1 minus it.
 """
+from __future__ import annotations
+
 import os
 import re
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from evorobotpy import coevo2, display, evaluation, evaluators, files, problems, replay
 from evorobotpy.errors import UsageError
 
+if TYPE_CHECKING:
+    from evorobotpy.config import Config
+    from evorobotpy.policy import Watcher
+    from evorobotpy.replay import Arguments
+
 USAGE = ("coevo2 test commands: -t P-<g>[-<k>] (render the best k predators against the best k "
          "prey of generation g), p-<g>[-<k>] (the same as a table), m-<g>-<step> (master "
          "tournament), c-<file1>-<file2> (cross test of two population files)")
 
 
-def parse_command(text):
+def parse_command(text: str | None) -> tuple:
     """('P'|'p', g, k or None), ('m', g, step) or ('c', 'file1-file2')."""
     if not text:
         raise UsageError(f"-t needs a command. {USAGE}")
@@ -43,7 +52,7 @@ def parse_command(text):
 
 
 # --- files -------------------------------------------------------------------------
-def load_population(path, n):
+def load_population(path: str, n: int) -> np.ndarray:
     """A population file: predators then prey, one row of n parameters each."""
     genomes = files.load_floats(path, "population file")
     if genomes.ndim != 2 or genomes.shape[0] % 2 or \
@@ -53,12 +62,12 @@ def load_population(path, n):
     return genomes
 
 
-def saved_generations(folder, seed):
+def saved_generations(folder: str, seed: int) -> list[int]:
     pattern = re.compile(rf"S{seed}G(\d+)\.npy$")
     return sorted(int(m.group(1)) for m in map(pattern.match, os.listdir(folder)) if m)
 
 
-def snapshot_path(folder, seed, g):
+def snapshot_path(folder: str, seed: int, g: int) -> str:
     path = os.path.join(folder, f"S{seed}G{g}.npy")
     if not os.path.isfile(path):
         saved = ", ".join(map(str, saved_generations(folder, seed))) or "none"
@@ -67,7 +76,7 @@ def snapshot_path(folder, seed, g):
     return path
 
 
-def load_snapshot(folder, seed, g, n):
+def load_snapshot(folder: str, seed: int, g: int, n: int) -> tuple[np.ndarray, np.ndarray]:
     """(genomes, F) of generation g; F's top-left popsize x popsize block is the residents'."""
     genomes = load_population(snapshot_path(folder, seed, g), n)
     path = os.path.join(folder, f"S{seed}FitG{g}.npy")
@@ -79,7 +88,7 @@ def load_snapshot(folder, seed, g, n):
     return genomes, F[:popsize, :popsize]
 
 
-def split_file_pair(folder, text):
+def split_file_pair(folder: str, text: str) -> tuple[str, str]:
     """'a-b-c-d' -> the one way of cutting it at a dash into two existing files."""
     cuts = [(text[:i], text[i + 1:]) for i, ch in enumerate(text) if ch == "-"]
     found = [(a, b) for a, b in cuts if a and b and os.path.isfile(os.path.join(folder, a))
@@ -97,7 +106,7 @@ def split_file_pair(folder, text):
 class Arena:
     """Plays matches with the run's episode seed, through the (possibly parallel) evaluator."""
 
-    def __init__(self, config, seed, workers=None):
+    def __init__(self, config: Config, seed: int, workers: int | None = None) -> None:
         self.config, self.seed = config, seed
         self.policy = problems.make_policy(config)
         self.n = self.policy.nparams // 2
@@ -105,7 +114,7 @@ class Arena:
         self.workers = config.adapt.workers if workers is None else workers
         self.evaluator = None
 
-    def play(self, predators, prey):
+    def play(self, predators: Sequence[np.ndarray], prey: Sequence[np.ndarray]) -> np.ndarray:
         """Predator reward of every (predator, prey) pair: a len(predators) x len(prey) matrix."""
         if self.evaluator is None:
             self.evaluator = evaluators.make_evaluator(self.config, self.policy, self.workers)
@@ -113,18 +122,18 @@ class Arena:
         results = self.evaluator.run(coevo2.match_jobs(self.episode_seed, predators, prey))
         return np.array([r.fitness for r in results]).reshape(len(predators), len(prey))
 
-    def play_one(self, predator, prey, watcher=None):
+    def play_one(self, predator: np.ndarray, prey: np.ndarray, watcher: Watcher | None = None) -> float:
         """One match in this process (watched step by step when rendering)."""
         self.policy.set_params(np.concatenate([predator, prey]))
         fitness, _ = self.policy.rollout(1, self.episode_seed, collect=False, watcher=watcher)
         return fitness
 
-    def close(self):
+    def close(self) -> None:
         if self.evaluator is not None:
             self.evaluator.close()
 
 
-def print_table(matrix, row_names, col_names, digits):
+def print_table(matrix: np.ndarray, row_names: list[str], col_names: list[str], digits: int) -> None:
     """The matrix with its row means (right) and column means (bottom)."""
     width = max(digits + 3, max(len(c) for c in col_names) + 1)
     label = max(len(r) for r in row_names + ["mean"])
@@ -137,7 +146,7 @@ def print_table(matrix, row_names, col_names, digits):
 
 
 # --- the commands ------------------------------------------------------------------
-def best_against_best(arena, args, g, k, render):
+def best_against_best(arena: Arena, args: Arguments, g: int, k: int | None, render: bool) -> None:
     genomes, F = load_snapshot(args.outdir, args.seed, g, arena.n)
     P = len(genomes) // 2
     k = P if k is None else min(k, P)
@@ -161,7 +170,8 @@ def best_against_best(arena, args, g, k, render):
     print(f"Average predator reward {results.mean():.4f} prey {1 - results.mean():.4f}")
 
 
-def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
+def render_matches(arena: Arena, args: Arguments, predators: np.ndarray, prey: np.ndarray,
+                   pred_ids: np.ndarray, prey_ids: np.ndarray) -> np.ndarray:
     from evorobotpy import renderworld
     recorder = replay.make_recorder(args.video) if args.video else None
     renderer = renderworld.Renderer(window=display.available(), recorder=recorder)
@@ -186,7 +196,7 @@ def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
     return results
 
 
-def master_tournament(arena, args, g, step):
+def master_tournament(arena: Arena, args: Arguments, g: int, step: int) -> None:
     """Generation g's predators against earlier prey and its prey against earlier predators:
     rising predator and prey results towards older generations mean historical progress."""
     generations = list(range(g, -1, -step))
@@ -206,7 +216,7 @@ def master_tournament(arena, args, g, step):
     plot_tournament(args, g, step, np.array(rows))
 
 
-def plot_tournament(args, g, step, rows):
+def plot_tournament(args: Arguments, g: int, step: int, rows: np.ndarray) -> None:
     from evorobotpy import plotting
     plt = plotting.pyplot()
     plt.figure(figsize=(7, 4))
@@ -220,7 +230,7 @@ def plot_tournament(args, g, step, rows):
     plotting.show_or_save(plt, os.path.join(args.outdir, f"S{args.seed}masterG{g}-{step}.png"))
 
 
-def cross_test(arena, args, text):
+def cross_test(arena: Arena, args: Arguments, text: str) -> None:
     """Each population's predators and prey against both populations' opponents."""
     name1, name2 = split_file_pair(args.outdir, text)
     pop1 = load_population(os.path.join(args.outdir, name1), arena.n)
@@ -240,7 +250,7 @@ def cross_test(arena, args, text):
     print(f"tot diff {pred_diff + prey_diff:+.4f} (population 2 minus population 1)")
 
 
-def run(config, args):
+def run(config: Config, args: Arguments) -> None:
     coevo2.check_config(config)
     command = parse_command(args.testfile)
     if not os.path.isdir(args.outdir):

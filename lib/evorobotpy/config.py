@@ -6,12 +6,16 @@ options of its own (Algorithm.options: a user's optimizer declares them in its
 `options`), read and validated with the table's. Option names are case-insensitive, as
 in Python's configparser; unknown names are errors that suggest the closest valid one.
 """
+from __future__ import annotations
+
 import configparser
 import dataclasses
 import difflib
 import math
 import os
 from collections.abc import Mapping, Sequence
+from types import ModuleType
+from typing import Any
 
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
@@ -97,14 +101,14 @@ def describe_options(algorithms: Mapping[str, Sequence[Option]] | None = None) -
     return "\n".join(lines)
 
 
-def task_options() -> dict:
+def task_options() -> dict[str, list[Option]]:
     """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables,
     for the Er tasks that have any."""
     rows = {name: task_option_rows(task.load()) for name, task in ER_TASKS.items()}
     return {name: options for name, options in rows.items() if options}
 
 
-def task_option_rows(module) -> list:
+def task_option_rows(module: ModuleType) -> list[Option]:
     """An Er task module's TASK_OPTIONS table (none for ErDpole) as Option rows."""
     table = getattr(module, "TASK_OPTIONS", {})
     return [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
@@ -115,7 +119,7 @@ class Section:
     """Values of one .ini section, read through attributes named in lower case."""
     values: dict
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> Any:
         if name.startswith("__") or name == "values":   # not an option (e.g. while unpickling)
             raise AttributeError(name)
         try:
@@ -268,7 +272,7 @@ def declaration_problem(options: object) -> str | None:
     return None
 
 
-def _validate(config):
+def _validate(config: Config) -> None:
     a, p, path = config.adapt, config.policy, config.path
     checks = [
         (a.maxmsteps > 0, "[ADAPT] maxmsteps must be positive"),

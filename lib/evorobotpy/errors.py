@@ -3,6 +3,9 @@ fix (bad flags, .ini options, files: exit status 2) and runs stopped on request.
 
 es.py catches them once and prints the message on stderr.
 """
+from __future__ import annotations
+
+from collections.abc import Callable
 
 
 class UsageError(Exception):
@@ -13,12 +16,13 @@ class StoppedOnRequest(Exception):
     """A run stopped at the end of a generation because it was asked to (Ctrl-C or
     SIGTERM): its files and checkpoint are written; `status` is the exit status."""
 
-    def __init__(self, message: str, status: int):
+    def __init__(self, message: str, status: int) -> None:
         super().__init__(message)
         self.status = status
 
 
-def run_script(main, name: str, catch=(UsageError,), on_interrupt: str = "interrupted") -> None:
+def run_script(main: Callable[[list[str]], int | None], name: str,
+               catch: tuple[type[BaseException], ...] = (UsageError,), on_interrupt: str = "interrupted") -> None:
     """Run a command-line script's main(argv): its mistakes become one line on stderr
     and exit status 2, never a traceback; Ctrl-C exits with status 130 (a run asked to
     stop says where it stopped, with 130 or 143)."""

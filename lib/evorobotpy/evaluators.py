@@ -1,7 +1,10 @@
 """Chooses the evaluator of a run: this process, worker processes or a Ray cluster."""
+from __future__ import annotations
+
 import os
 
-from evorobotpy.evaluation import Evaluator, ProcessEvaluator, SerialEvaluator
+from evorobotpy.config import Config
+from evorobotpy.evaluation import Evaluator, ProcessEvaluator, Rollouts, SerialEvaluator
 from evorobotpy.ray_evaluation import RayEvaluator
 
 
@@ -13,7 +16,7 @@ def usable_cores() -> int:
     return os.cpu_count() or 1
 
 
-def make_evaluator(config, policy, workers: int) -> Evaluator:
+def make_evaluator(config: Config, policy: Rollouts, workers: int) -> Evaluator:
     """workers: 1 -> this process; N > 1 -> N workers; 0 -> one per usable core."""
     if config.adapt.backend == "ray":
         return RayEvaluator(config, workers or usable_cores(), config.adapt.ray_address)

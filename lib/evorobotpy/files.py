@@ -3,17 +3,20 @@
 The data go to a temporary file in the same folder, which then replaces the target in
 one rename. (No fsync: a killed process loses nothing the kernel already holds.)
 """
+from __future__ import annotations
+
 import io
 import math
 import os
 import tempfile
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from evorobotpy.errors import UsageError
 
 
-def _new_file_mode():
+def _new_file_mode() -> int:
     """The permissions open() gives a new file: mkstemp's are private (0600), which would
     hide a run's results from the other users of a shared folder."""
     umask = os.umask(0)
@@ -21,7 +24,7 @@ def _new_file_mode():
     return 0o666 & ~umask
 
 
-def _atomic_write_bytes(path, data):
+def _atomic_write_bytes(path: str, data: bytes) -> None:
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.basename(path))
     try:
@@ -35,13 +38,13 @@ def _atomic_write_bytes(path, data):
         raise
 
 
-def save_npy(path: str, array) -> None:
+def save_npy(path: str, array: ArrayLike) -> None:
     buffer = io.BytesIO()
     np.save(buffer, np.asarray(array))
     _atomic_write_bytes(path, buffer.getvalue())
 
 
-def save_npz(path: str, **arrays) -> None:
+def save_npz(path: str, **arrays: ArrayLike) -> None:
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
     _atomic_write_bytes(path, buffer.getvalue())
@@ -60,7 +63,7 @@ def csv_number(x: float) -> str:
     return repr(x)
 
 
-def save_csv(path: str, header: list, rows: list) -> None:
+def save_csv(path: str, header: list[str], rows: list) -> None:
     """A CSV table: the header line, then one line per row of numbers."""
     lines = [",".join(header)] + [",".join(csv_number(x) for x in row) for row in rows]
     save_text(path, "\n".join(lines) + "\n")

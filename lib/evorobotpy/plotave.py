@@ -13,12 +13,12 @@ import numpy as np
 from evorobotpy.errors import run_script
 
 
-def bestgfit(path):
+def bestgfit(path: str) -> float:
     tokens = Path(path).read_text().split()
     return float(tokens[tokens.index("bestgfit") + 1])
 
 
-def main():
+def main() -> int:
     paths = sorted(p for p in glob.glob("S*.fit"))
     if not paths:
         print("plotave.py: no S*.fit file here; run it in an experiment folder after es.py -n N")
@@ -31,6 +31,6 @@ def main():
     return 0
 
 
-def run():
+def run() -> None:
     """The command line (plotave.py): exits with main's status."""
     run_script(lambda argv: main(), "plotave.py", catch=(OSError, ValueError, IndexError))

@@ -22,7 +22,7 @@ STEPS = "time/total_timesteps"
 RETURN = "rollout/ep_rew_mean"
 
 
-def load_progress(path):
+def load_progress(path: str) -> tuple[list[float], list[float]]:
     """(steps, mean returns) of the rows of `path` that have both values."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
@@ -37,12 +37,12 @@ def load_progress(path):
     return steps, returns
 
 
-def curve_label(path):
+def curve_label(path: str) -> str:
     folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
     return folder or path
 
 
-def main(argv):
+def main(argv: list[str]) -> int:
     if argv and argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0
@@ -70,6 +70,6 @@ def main(argv):
     return 0
 
 
-def run():
+def run() -> None:
     """The command line (plotrl.py): exits with main's status."""
     run_script(main, "plotrl.py", catch=(OSError, ValueError))

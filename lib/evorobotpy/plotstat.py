@@ -26,19 +26,20 @@ from evorobotpy.plotting import pyplot, show_or_save
 COLUMNS = 6   # steps, bestfit, bestgfit, average, centroid, best sample
 
 
-def load_stats(path):
+def load_stats(path: str) -> np.ndarray:
+    """A statS file as its rows (steps, bestfit, bestgfit and three figures)."""
     stats = np.load(path, allow_pickle=False)
     if stats.size % COLUMNS:
         raise ValueError(f"{path}: {stats.size} values is not a multiple of {COLUMNS}")
     return stats.reshape(-1, COLUMNS)
 
 
-def seed_order(path):
+def seed_order(path: str) -> list[int | str]:
     """statS2 before statS10."""
     return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path)]
 
 
-def stat_files(argv):
+def stat_files(argv: list[str]) -> list[str]:
     """The files named, or else every statS file in the folder."""
     paths = argv or sorted(glob.glob("*statS*.npy"), key=seed_order)
     if not paths:
@@ -46,14 +47,14 @@ def stat_files(argv):
     return paths
 
 
-def parse_numbers(text, flag, example):
+def parse_numbers(text: str, flag: str, example: str) -> list[float]:
     try:
         return [float(number) for number in text.split(",")]
     except ValueError:
         raise ValueError(f"{flag} wants numbers separated by commas, like {example}, not {text!r}") from None
 
 
-def first_passed(stats, levels):
+def first_passed(stats: np.ndarray, levels: list[float]) -> list[float | None]:
     """For each level, the steps at which bestgfit first reached it (None if it never did):
     how the curves of different runs and toolkits are set side by side."""
     steps = []
@@ -63,14 +64,14 @@ def first_passed(stats, levels):
     return steps
 
 
-def rows_at(stats, steps):
+def rows_at(stats: np.ndarray, steps: list[float]) -> list[int | None]:
     """For each step count, the index of the first row (generation) that ended at or after
     it, or None if the run stopped before: where a curve stood at a given budget."""
     rows = np.searchsorted(stats[:, 0], steps)
     return [int(i) if i < len(stats) else None for i in rows]
 
 
-def print_at(millions, paths):
+def print_at(millions: list[float], paths: list[str]) -> None:
     for path in paths:
         stats = load_stats(path)
         print(f"{path}: the first generation that ended at or after each step count")
@@ -84,7 +85,7 @@ def print_at(millions, paths):
                 print(f"{m:>10g}{steps:>14,.0f}{bestg:>12.1f}{mean:>12.1f}{centroid:>12.1f}")
 
 
-def print_passed(levels, paths):
+def print_passed(levels: list[float], paths: list[str]) -> None:
     label = "bestgfit first reached at"
     width = max(len(p) for p in [label, *paths])
     print(f"{label:<{width}}" + "".join(f"{level:>12g}" for level in levels))
@@ -97,7 +98,7 @@ def print_passed(levels, paths):
 TABLES = {"--passed": (print_passed, "500,1000"), "--at": (print_at, "1,10,50 (millions of steps)")}
 
 
-def main(argv):
+def main(argv: list[str]) -> int:
     if argv[:1] and argv[0] in TABLES:
         if len(argv) < 2:
             print(__doc__)
@@ -130,6 +131,6 @@ def main(argv):
     return 0
 
 
-def run():
+def run() -> None:
     """The command line (plotstat.py): exits with main's status."""
     run_script(main, "plotstat.py", catch=(OSError, ValueError))

@@ -8,13 +8,25 @@ Kinds: GymPolicy (Box actions), GymPolicyDiscr (discrete actions: argmax of the
 outputs), BulletPolicy (PyBullet locomotors, Box actions) and ErPolicy (the C++ Er
 tasks, which read and write the same buffers and can run a whole episode in C++).
 """
+from __future__ import annotations
+
 import enum
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 import net
 from evorobotpy import classic_twins, seeding
 from evorobotpy.errors import UsageError
+
+if TYPE_CHECKING:
+    from evorobotpy.config import Config
+
+# watcher(trial, step, reward, return so far), called after every step of a watched episode
+Watcher = Callable[[int, int, float, float], None]
+# report(trial, return, steps), called after every episode
+Report = Callable[[int, float, int], None]
 
 NORMALIZATION_EPISODE_PROBABILITY = 0.01
 # the statistics' priors (sum of squares and count), and the smallest variance used: they
@@ -36,7 +48,8 @@ DISPLAY_DOUBLES = 1000      # room for 100 drawing records of an Er task
 
 
 class Policy:
-    def __init__(self, config, ninputs, noutputs, low, high, nrobots=1, heterogeneous=0):
+    def __init__(self, config: Config, ninputs: int, noutputs: int, low: float, high: float, nrobots: int = 1,
+                 heterogeneous: int = 0) -> None:
         p = config.policy
         self.ninputs, self.noutputs, self.nrobots = ninputs, noutputs, nrobots
         self.ntrials, self.nttrials, self.maxsteps = p.ntrials, p.nttrials, p.maxsteps
@@ -58,7 +71,7 @@ class Policy:
         self.net.copyNeuronact(self.nact)
         if self.normalize:
             self.net.copyNormalization(self.normvector)
-        self.collected_stats = None
+        self.collected_stats: tuple | None = None   # what the last rollout gathered
         self.reset_normalization()
 
     def hidden_activations(self) -> np.ndarray:
@@ -146,7 +159,7 @@ class Policy:
         return {"norm_sum": self.norm_sum, "norm_sumsq": self.norm_sumsq,
                 "norm_count": np.float64(self.norm_count), "norm_vector": self.normvector.copy()}
 
-    def set_normalization_state(self, state) -> None:
+    def set_normalization_state(self, state: Mapping[str, Any]) -> None:
         if self.normalize:
             self.norm_sum = np.array(state["norm_sum"])
             self.norm_sumsq = np.array(state["norm_sumsq"])
@@ -154,8 +167,8 @@ class Policy:
             self.set_normalization_vector(state["norm_vector"])
 
     # --- evaluation ----------------------------------------------------------------
-    def rollout(self, ntrials: int, seed: int, collect: Collect = Collect.SAMPLED, watcher=None,
-                report=None) -> tuple:
+    def rollout(self, ntrials: int, seed: int, collect: int = Collect.SAMPLED, watcher: Watcher | None = None,
+                report: Report | None = None) -> tuple[float, int]:
         """Mean return and total steps over `ntrials` episodes.
 
         `seed` seeds the environment, the network's noise and the choice of the episodes
@@ -190,12 +203,12 @@ class Policy:
     def seed_episodes(self, seed: int) -> None:
         self.net.seed(seed)
 
-    def all_episodes(self, ntrials: int) -> list | None:
+    def all_episodes(self, ntrials: int) -> list[tuple[float, int]] | None:
         """[(return, steps)] of the ntrials episodes in one call, where the environment
         can (the same numbers as `episode` one by one), else None."""
         return None
 
-    def episode(self, trial: int, watcher) -> tuple:
+    def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
         raise NotImplementedError
 
 
@@ -204,7 +217,7 @@ class GymPolicy(Policy):
     Episodes that nothing watches run in the environment's compiled twin when it has one
     (classic_twins: CartPole-v1, Acrobot-v1, Pendulum-v1), with the same numbers."""
 
-    def __init__(self, config, env, **kwargs):
+    def __init__(self, config: Config, env: Any, **kwargs: int) -> None:
         self.env = env
         space = env.action_space
         super().__init__(config, int(np.prod(env.observation_space.shape)), int(np.prod(space.shape)),
@@ -212,7 +225,7 @@ class GymPolicy(Policy):
         self._next_seed = None
         self.twin = self._attach_twin()
 
-    def _attach_twin(self):   # -> classic_twins.ClassicTwin or None
+    def _attach_twin(self) -> classic_twins.ClassicTwin | None:
         twin = classic_twins.twin_for(self.env)
         if twin is not None:
             twin.attach(self.net, self.ob, self.ac)
@@ -231,7 +244,7 @@ class GymPolicy(Policy):
         self._next_seed = None
         return obs
 
-    def episode(self, trial: int, watcher) -> tuple:
+    def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
         obs = self.start_episode()
         if self.twin is not None and watcher is None and self.twin.applies():
             return self.twin.episode(obs, self.maxsteps)
@@ -253,7 +266,7 @@ class GymPolicy(Policy):
 class GymPolicyDiscr(GymPolicy):
     """Gymnasium environments with discrete actions: the most active output wins."""
 
-    def __init__(self, config, env, **kwargs):
+    def __init__(self, config: Config, env: Any, **kwargs: int) -> None:
         self.env = env
         Policy.__init__(self, config, int(np.prod(env.observation_space.shape)),
                         int(env.action_space.n), 0.0, 0.0, **kwargs)
@@ -283,7 +296,7 @@ class BulletPolicy(GymPolicy):
 class ErPolicy(Policy):
     """The C++ Er tasks. Observation and action buffers are shared by task and network."""
 
-    def __init__(self, config, env, nrobots=1, heterogeneous=0):
+    def __init__(self, config: Config, env: Any, nrobots: int = 1, heterogeneous: int = 0) -> None:
         self.env = env
         super().__init__(config, env.ninputs, env.noutputs, env.low, env.high,
                          nrobots=nrobots, heterogeneous=heterogeneous)
@@ -298,11 +311,11 @@ class ErPolicy(Policy):
         super().seed_episodes(seed)
         self.env.seed(seed)
 
-    def all_episodes(self, ntrials: int) -> list:
+    def all_episodes(self, ntrials: int) -> list[tuple[float, int]]:
         # a candidate's episodes in one compiled call (ErDpole: in lock-step)
         return self.env.run_episodes(self.net, ntrials, self.maxsteps)
 
-    def episode(self, trial: int, watcher) -> tuple:
+    def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
         if watcher is None:   # nothing watches each step: the whole episode runs in C++
             total, steps = self.env.run_episode(self.net, self.maxsteps)
             return total, steps

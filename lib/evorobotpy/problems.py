@@ -5,15 +5,20 @@ Er tasks (the C++ modules ErDiscrim, ErDpole, ErPredprey) are listed there by na
 anything else is a Gymnasium id, found as envnames.resolve_gym_id says (after importing
 the module named by `[ADAPT] import`, if any).
 """
+from __future__ import annotations
+
 import difflib
+from types import ModuleType
+from typing import Any
 
 from evorobotpy import config as config_module
+from evorobotpy.config import Config
 from evorobotpy.envnames import ER_TASKS, PYBULLET_PACKAGES, ErTask, resolve_gym_id
 from evorobotpy.errors import UsageError
-from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
+from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr, Policy
 
 
-def make_policy(config, render_mode: str | None = None):   # -> a policy of evorobotpy.policy
+def make_policy(config: Config, render_mode: str | None = None) -> Policy:
     """Build the environment named in `config` and the policy that runs it."""
     name = config.adapt.environment
     if name in ER_TASKS:
@@ -23,7 +28,7 @@ def make_policy(config, render_mode: str | None = None):   # -> a policy of evor
     return _make_gym(config, name, render_mode)
 
 
-def apply_task_options(config, name, env, module):
+def apply_task_options(config: Config, name: str, env: Any, module: ModuleType) -> None:
     """Set the [TASK] options of `config` on the Er task `env` (module.TASK_OPTIONS
     names them, with their types); an unknown name or a bad value is a UsageError."""
     options = {o.name: o for o in config_module.task_option_rows(module)}
@@ -40,7 +45,7 @@ def apply_task_options(config, name, env, module):
             raise UsageError(f"{config.path}: [TASK] {key} = {text!r}: {err}") from None
 
 
-def _make_er(config, task: ErTask):
+def _make_er(config: Config, task: ErTask) -> ErPolicy:
     module, robots = task.load(), task.robots
     if config.adapt.nrobots != robots:
         raise UsageError(f"{config.path}: {task.name} simulates {robots} robot(s) but "
@@ -52,7 +57,7 @@ def _make_er(config, task: ErTask):
     return ErPolicy(config, env, nrobots=robots, heterogeneous=config.adapt.heterogeneous)
 
 
-def _make_gym(config, name, render_mode):
+def _make_gym(config: Config, name: str, render_mode: str | None) -> GymPolicy:
     import gymnasium as gym
     from gymnasium import spaces
     extra = config.adapt.values["import"]

@@ -6,13 +6,18 @@ writes the same files as a run on one core. With `ray_address` the run joins an
 existing cluster (`ray start --head` on one machine, `ray start --address=...` on the
 others); without it a local Ray instance starts with one CPU per worker.
 """
+from __future__ import annotations
+
 import dataclasses
+from collections.abc import Sequence
+from typing import Any
 
+from evorobotpy.config import Config
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Context, Scratch, WorkerError, dispatch, run_jobs
+from evorobotpy.evaluation import Context, Job, Result, Scratch, WorkerError, dispatch, run_jobs
 
 
-def _import_ray():
+def _import_ray() -> Any:
     try:
         import ray
     except ImportError:
@@ -21,7 +26,7 @@ def _import_ray():
 
 
 class RayEvaluator:
-    def __init__(self, config, workers, address=""):
+    def __init__(self, config: Config, workers: int, address: str = "") -> None:
         ray = self.ray = _import_ray()
         if not ray.is_initialized():
             options = {"address": address} if address else {"num_cpus": workers}
@@ -51,7 +56,7 @@ class RayEvaluator:
             context = dataclasses.replace(context, family=context.family.with_noise(None))
         self._get([actor.set_context.remote(context) for actor in self.actors])
 
-    def _get(self, refs):
+    def _get(self, refs: Any) -> Any:
         try:
             return self.ray.get(refs)
         except self.ray.exceptions.RayError as err:
@@ -59,14 +64,14 @@ class RayEvaluator:
             raise WorkerError(f"a Ray worker failed ({first}); the run stopped, its last checkpoint "
                               f"is kept: run the same command to resume") from None
 
-    def run(self, jobs: list) -> list:
+    def run(self, jobs: Sequence[Job]) -> list[Result]:
         self.running = {}   # object ref -> actor index
         return dispatch(jobs, len(self.actors), self._give, self._returned)
 
-    def _give(self, worker, batch):
+    def _give(self, worker: int, batch: list[tuple[int, Job]]) -> None:
         self.running[self.actors[worker].run.remote(batch)] = worker
 
-    def _returned(self, busy):
+    def _returned(self, busy: list[int]) -> tuple[int, list[tuple[int, Result]]]:
         """The oldest batch of a busy actor: an actor runs its batches in order."""
         done, _ = self.ray.wait(list(self.running), num_returns=1)
         return self.running.pop(done[0]), self._get(done[0])

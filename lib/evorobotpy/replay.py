@@ -4,13 +4,31 @@ Episodes are seeded with seed + 100000, the seed of the post-evaluation, so repl
 bestgS<s>.npy of a deterministic task gives back its bestgfit. Rendering: a window when
 a display exists, a GIF/MP4 when a video file is given (-o), numbers only otherwise.
 """
+from __future__ import annotations
+
 import os
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from evorobotpy import display, files, seeding
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
+
+if TYPE_CHECKING:
+    from evorobotpy import renderworld
+    from evorobotpy.config import Config
+    from evorobotpy.policy import Policy, Watcher
+
+
+class Arguments(Protocol):
+    """What a replay reads of the command line (evorobotpy.cli.Arguments)."""
+    seed: int
+    outdir: str
+    testfile: str | None
+    video: str | None
+    test: int            # 1 showing the world, 2 showing the network
+    workers: int | None
 
 
 def load_genotype_file(path: str) -> np.ndarray:
@@ -23,8 +41,9 @@ def load_genotype_file(path: str) -> np.ndarray:
 class PngRecorder:
     """Keeps the last frame of the test episodes and writes it as a PNG."""
 
-    def __init__(self, path):
-        self.path, self.frame = path, None
+    def __init__(self, path: str) -> None:
+        self.path: str = path
+        self.frame: np.ndarray | None = None
 
     def append(self, frame: np.ndarray) -> None:
         self.frame = frame
@@ -36,7 +55,7 @@ class PngRecorder:
         renderworld.save_png(self.frame, self.path)
 
 
-def make_recorder(path: str):  # -> PngRecorder or renderworld.FrameRecorder
+def make_recorder(path: str) -> PngRecorder | renderworld.FrameRecorder:
     """-o FILE: .gif or .mp4 record every frame, .png keeps the last one."""
     from evorobotpy import renderworld
     if path.lower().endswith(".png"):
@@ -47,7 +66,7 @@ def make_recorder(path: str):  # -> PngRecorder or renderworld.FrameRecorder
         raise UsageError(f"cannot record to {path}: {err}") from None
 
 
-def test(policy, seed: int, genotype_path: str = None, watcher=None) -> float:
+def test(policy: Policy, seed: int, genotype_path: str | None = None, watcher: Watcher | None = None) -> float:
     """Run the test episodes and print the reference's lines; return the mean fitness."""
     if genotype_path:
         policy.load_genotype(load_genotype_file(genotype_path), source=genotype_path)
@@ -66,7 +85,7 @@ def test(policy, seed: int, genotype_path: str = None, watcher=None) -> float:
     return fitness
 
 
-def run(config, args) -> None:
+def run(config: Config, args: Arguments) -> None:
     """es.py -t / -T: build the problem with the right rendering and replay.
 
     -t shows the world: the Gymnasium window (or its frames when recording), or for the

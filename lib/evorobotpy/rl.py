@@ -38,10 +38,14 @@ With --play the policy (after training, or as loaded when no training is asked f
 mode, printing one "Trial k Fit f Steps t" line each; a window shows the robot when a
 display exists.
 """
+from __future__ import annotations
+
 import argparse
 import importlib.util
 import json
 import os
+from collections.abc import Mapping
+from typing import Any, NoReturn
 
 from evorobotpy import display, seeding
 from evorobotpy.envnames import ER_TASKS, resolve_gym_id
@@ -60,11 +64,11 @@ DEFAULT_LOG_FORMAT = "stdout,csv"
 class Parser(argparse.ArgumentParser):
     """argparse whose errors are a single line on stderr (exit status 2)."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         raise UsageError(f"{message} (see rl.py -h)")
 
 
-def number(text):
+def number(text: str) -> int:
     """An integer given as 100000, 1e5 or 1.5e6 (the guide writes budgets as 2e7)."""
     try:
         value = float(text)
@@ -75,7 +79,7 @@ def number(text):
     return int(value)
 
 
-def parse_arguments(argv):
+def parse_arguments(argv: list[str]) -> argparse.Namespace:
     p = Parser(prog="rl.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--alg", default="ppo2", help="algorithm: ppo2 (or ppo), Stable-Baselines3's PPO")
     p.add_argument("--network", default="mlp",
@@ -112,7 +116,7 @@ def parse_arguments(argv):
     return args
 
 
-def check_arguments(args, environ=os.environ):
+def check_arguments(args: argparse.Namespace, environ: Mapping[str, str] = os.environ) -> None:
     args.alg = args.alg.lower()
     if args.network != "mlp":
         raise UsageError(f"--network {args.network}: only mlp (a multi-layer perceptron) is provided here")
@@ -147,12 +151,12 @@ def check_arguments(args, environ=os.environ):
         raise UsageError("OPENAI_LOG_FORMAT asks for tensorboard output: pip install tensorboard")
 
 
-def model_base(path):
+def model_base(path: str) -> str:
     """SB3 adds .zip to model names; the statistics file sits beside it without it."""
     return path[:-4] if path.endswith(".zip") else path
 
 
-def resolve_env_id(name, imports):
+def resolve_env_id(name: str, imports: list[str]) -> str:
     """The registered Gymnasium id for `name`; the Er tasks by their Gymnasium wrappers."""
     if name in ER_TASKS:
         gym_id = ER_TASKS[name].gym_id
@@ -162,13 +166,13 @@ def resolve_env_id(name, imports):
     return resolve_gym_id(name, imports, import_label="--import")
 
 
-def make_deterministic():
+def make_deterministic() -> None:
     import torch
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
 
 
-def training_envs(env_id, args):
+def training_envs(env_id: str, args: argparse.Namespace) -> Any:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
     # Monitor (added by make_vec_env) records raw returns for rollout/ep_rew_mean
@@ -180,7 +184,7 @@ def training_envs(env_id, args):
     return VecNormalize(venv, norm_obs=True, norm_reward=bool(args.norm_reward), gamma=args.gamma)
 
 
-def load_statistics(base, venv):
+def load_statistics(base: str, venv: Any) -> Any:
     from stable_baselines3.common.vec_env import VecNormalize
     try:
         return VecNormalize.load(base + VECNORM_SUFFIX, venv)
@@ -188,7 +192,7 @@ def load_statistics(base, venv):
         raise UsageError(f"{base + VECNORM_SUFFIX} does not match this environment ({err})") from None
 
 
-def new_model(venv, args):
+def new_model(venv: Any, args: argparse.Namespace) -> Any:
     import torch
     from stable_baselines3 import PPO
     layers = [args.num_hidden] * args.num_layers
@@ -199,7 +203,7 @@ def new_model(venv, args):
                policy_kwargs=policy_kwargs, seed=args.seed, device="cpu", verbose=0)
 
 
-def load_model(base, venv, seed):
+def load_model(base: str, venv: Any, seed: int) -> Any:
     from stable_baselines3 import PPO
     try:
         model = PPO.load(base + ".zip", env=venv, device="cpu")
@@ -209,7 +213,7 @@ def load_model(base, venv, seed):
     return model
 
 
-def describe_network(model):
+def describe_network(model: Any) -> str:
     """"2x64 tanh" for the hidden layers of the policy (read from the model: a loaded one
     keeps the layers it was trained with)."""
     arch = model.policy_kwargs.get("net_arch", {})
@@ -221,7 +225,7 @@ def describe_network(model):
     return f"{list(layers)} {name}"
 
 
-def save(model, venv, base):
+def save(model: Any, venv: Any, base: str) -> None:
     folder = os.path.dirname(base)
     if folder:
         os.makedirs(folder, exist_ok=True)
@@ -229,7 +233,7 @@ def save(model, venv, base):
     venv.save(base + VECNORM_SUFFIX)
 
 
-def checkpoint_callback(every, venv, folder):
+def checkpoint_callback(every: int, venv: Any, folder: str) -> Any:
     """Saves model and statistics after every `every` PPO updates."""
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -250,7 +254,7 @@ def checkpoint_callback(every, venv, folder):
     return Checkpoints()
 
 
-def train(model, venv, args):
+def train(model: Any, venv: Any, args: argparse.Namespace) -> None:
     from stable_baselines3.common.logger import configure
     os.makedirs(args.log_dir, exist_ok=True)
     with open(os.path.join(args.log_dir, "args.json"), "w") as f:
@@ -265,7 +269,7 @@ def train(model, venv, args):
         print(f"progress written to {os.path.join(args.log_dir, 'progress.csv')}")
 
 
-def play(model, statistics, env_id, args):
+def play(model: Any, statistics: Any, env_id: str, args: argparse.Namespace) -> float:
     """Deterministic test episodes; prints es.py's test lines and returns the mean return."""
     import gymnasium as gym
     env = gym.make(env_id, render_mode="human" if display.available() else None)
@@ -292,7 +296,7 @@ def play(model, statistics, env_id, args):
     return mean
 
 
-def main(argv):
+def main(argv: list[str]) -> int:
     if not argv:
         print(__doc__)
         return 0
@@ -320,6 +324,6 @@ def main(argv):
     return 0
 
 
-def run():
+def run() -> None:
     """The command line (rl.py): exits with main's status."""
     run_script(main, "rl.py")

@@ -11,12 +11,15 @@ Generation t, with B pairs and noise std sigma:
   5. gradient g = sum_b w_b e_b / (2 B sigma); descent direction -g (+ 0.005 theta / sigma with
      wdecay); Adam with bias correction moves theta.
 """
+from __future__ import annotations
+
 import math
 from collections.abc import Mapping
 
 import numpy as np
 
 from evorobotpy import openai_es
+from evorobotpy.config import Config
 from evorobotpy.openai_es import Adam, centered_ranks  # noqa: F401  (the update's parts, for tests)
 from evorobotpy.optimizer import MirroredPairs, Optimizer
 
@@ -25,7 +28,7 @@ class Salimans(Optimizer):
     name = "Salimans"
     summary = "centroid {centroid:.2f} bestsam {bestsam:.2f} avg {avg:.2f} weightsize {weightsize:.2f}"
 
-    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+    def __init__(self, center: np.ndarray, config: Config, seed: int) -> None:
         super().__init__(center, config, seed)
         size = config.adapt.samplesize
         self.pairs = size if size > 0 else 4 + int(math.floor(3 * math.log(len(center))))

@@ -6,11 +6,14 @@ the best is post-evaluated, and the worse half is replaced by mutated copies of 
 better half: rank P/2 + i <- rank i + N(0, noiseStdDev^2). With P = 2 this is a
 (1+1) stochastic hill climber that re-evaluates its parent.
 """
+from __future__ import annotations
+
 from collections.abc import Mapping
 
 import numpy as np
 
 from evorobotpy import seeding
+from evorobotpy.config import Config
 from evorobotpy.errors import UsageError
 from evorobotpy.optimizer import Optimizer, Rows
 
@@ -24,7 +27,7 @@ class SSS(Optimizer):
     def population_size(self) -> int:
         return self.config.adapt.samplesize
 
-    def __init__(self, center: np.ndarray, config, seed: int) -> None:
+    def __init__(self, center: np.ndarray, config: Config, seed: int) -> None:
         super().__init__(center, config, seed)
         self.size = self.population_size()
         if self.size < 2 or self.size % 2:
