@@ -9,11 +9,14 @@ import io
 import math
 import os
 import tempfile
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from evorobotpy.errors import UsageError
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 
 def _new_file_mode() -> int:
