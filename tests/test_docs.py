@@ -33,6 +33,11 @@ SHELL_LANGUAGES = {"sh", "bash", "console", "shell"}
 INSTALL_TOOLS = {"pip", "pip3", "make", "git", "source", ".", "apt-get", "apt", "sudo", "brew",
                  "xcode-select", "xvfb-run", "export", "venv/bin/pip", "venv/bin/python"}
 HARMLESS = {"ls", "cat"}
+# the installed commands (pyproject.toml's [project.scripts]) and the script of bin/ each is
+INSTALLED_COMMANDS = {"evorobotpy": "es.py", "evorobotpy-plotstat": "plotstat.py",
+                      "evorobotpy-plotave": "plotave.py", "evorobotpy-rl": "rl.py",
+                      "evorobotpy-plotrl": "plotrl.py", "evorobotpy-testnet": "testnet.py"}
+VENV_BIN = os.path.dirname(sys.executable)
 LINKED_FOLDERS = ("bin", "exercises", "pybullet", "lib", "balance-bot")
 
 # tiny budgets: applied to every .ini of the temporary copy, whatever the guide runs
@@ -203,10 +208,12 @@ def run_block(commands, tmp, where):
             elif tool == "mkdir":
                 for folder in (w for w in words[1:] if not w.startswith("-")):
                     os.makedirs(os.path.join(cwd, folder), exist_ok=True)
-            elif tool == "python3" and words[1:2] != ["-m"]:
-                args = tiny_arguments(words[1:])
-                result = subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True,
-                                        text=True, timeout=120)
+            elif (tool == "python3" and words[1:2] != ["-m"]) or tool in INSTALLED_COMMANDS:
+                if tool == "python3":
+                    argv = [sys.executable, *tiny_arguments(words[1:])]
+                else:
+                    argv = [os.path.join(VENV_BIN, tool), *tiny_arguments([INSTALLED_COMMANDS[tool], *words[1:]])[1:]]
+                result = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
                 shown = f"{where}: {' '.join(words)} (in {os.path.relpath(cwd, tmp)})\n"
                 assert result.returncode == 0, shown + result.stdout[-2000:] + result.stderr[-2000:]
                 assert "Traceback" not in result.stderr, shown + result.stderr[-2000:]
@@ -242,6 +249,8 @@ def test_the_guide_has_runnable_commands():
                for command in commands for words in command if words[0] == "python3"}
     assert {"es.py", "plotstat.py", "plotave.py", "testnet.py", "ex1_spaces.py", "ex2a_numpy_policy.py",
             "ex2b_steady_state.py", "ex4_compare_rewards.py"} <= scripts
+    commands = {words[0] for _, _, _, commands in runnable for command in commands for words in command}
+    assert {"evorobotpy-plotstat", "evorobotpy-testnet"} <= commands
 
 
 def test_block_parser():

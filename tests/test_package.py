@@ -65,8 +65,6 @@ def test_the_package_has_no_import_cycles():
 
 def test_scripts_in_bin_are_thin():
     for path in tracked_files("bin/*.py") or []:
-        if path.endswith("testnet.py"):     # the network demo: a script over `net` itself
-            continue
         code = [line for line in open(path) if line.strip() and not line.startswith("#")]
         assert len(code) <= 8, f"{path} has {len(code)} lines"
         assert "from evorobotpy." in "".join(code)
@@ -91,17 +89,23 @@ def test_python_m_evorobotpy_is_es_py(workdir):
     strip = [line for line in script.stdout.splitlines() if not line.startswith("Simulation time")]
     assert strip == [line for line in module.stdout.splitlines() if not line.startswith("Simulation time")]
     assert open(os.path.join(workdir, "statS2.npy"), "rb").read() == stat
+    script = os.path.join(ROOT, "bin", "es.py")
     helps = [subprocess.run(command, cwd=workdir, capture_output=True, text=True).stdout for command in
-             ([sys.executable, os.path.join(ROOT, "bin", "es.py")], [sys.executable, "-m", "evorobotpy"])]
-    assert helps[0] == helps[1] and "-f FILE" in helps[0]
+             ([sys.executable, script], [sys.executable, "-m", "evorobotpy"])]
+    # the same help, each naming the command as it was typed
+    assert f"python3 {script} -f acrobot.ini -s 11" in helps[0] and "-f FILE" in helps[0]
+    assert "    python -m evorobotpy -f acrobot.ini -s 11" in helps[1]
+    assert helps[0].replace(f"python3 {script}", "CMD").split() == \
+        helps[1].replace("python -m evorobotpy", "CMD").split()
     bad = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "missing.ini"], cwd=workdir,
                          capture_output=True, text=True)
-    assert bad.returncode == 2 and bad.stderr == "es.py: error: the .ini file missing.ini does not exist\n"
+    assert bad.returncode == 2
+    assert bad.stderr == "python -m evorobotpy: error: the .ini file missing.ini does not exist\n"
 
 
 TYPED_MODULES = ("api", "config", "optimizer", "runner", "algorithms", "evaluation", "evaluators",
                  "files", "seeding", "errors", "envnames", "runs", "openai_es", "salimans", "sss",
-                 "cmaes", "policy", "replay", "cli")
+                 "cmaes", "policy", "replay", "cli", "invocation")
 
 
 def test_the_public_api_has_type_hints():

@@ -8,7 +8,10 @@ default suite. What it checks, each from an empty temporary folder:
   * ErDpole-v0 and ErDiscrim-v0 through `import ergym`: reset, step, render as rgb_array;
   * Stable-Baselines3 PPO trains on each for a few hundred steps;
   * `python -m evorobotpy -f <copied .ini> -s 1` evolves CartPole-v1 and writes the same
-    statS1.npy, bestgS1.npy and console lines as bin/es.py run from the checkout.
+    statS1.npy, bestgS1.npy and console lines as bin/es.py run from the checkout;
+  * the installed commands: `evorobotpy` evolves, `evorobotpy-plotstat` plots the run's
+    statS file as a PNG (the same bytes as `python -m evorobotpy.plotstat`), and every
+    command's help and error lines name it.
 """
 import glob
 import hashlib
@@ -30,12 +33,14 @@ TORCH = "torch==2.13.0"     # the CPU build, installed first as the Makefile doe
 CARTPOLE_BUDGET = "0.02"    # million steps: a few generations
 
 
-def run(command, cwd, timeout=900):
-    """Run `command` without the PYTHON* variables, so nothing of the checkout leaks in."""
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+def run(command, cwd, timeout=900, status=0):
+    """Run `command` without the PYTHON* variables, so nothing of the checkout leaks in, and
+    without a display (plots are saved as PNGs)."""
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith("PYTHON") and k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     result = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
                             timeout=timeout)
-    assert result.returncode == 0, f"{command}\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
+    assert result.returncode == status, f"{command}\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
     return result
 
 
@@ -144,3 +149,48 @@ def test_python_m_evorobotpy_evolves_cartpole_as_the_checkout_does(installed, tm
     for name in ("statS1.npy", "bestgS1.npy", "bestS1.npy", "centroidS1.npy"):
         assert digest(os.path.join(wheel_run, name)) == digest(os.path.join(checkout_run, name)), name
     shutil.rmtree(wheel_run)
+
+
+COMMANDS = ("evorobotpy", "evorobotpy-plotstat", "evorobotpy-plotave", "evorobotpy-rl",
+            "evorobotpy-plotrl", "evorobotpy-testnet")
+
+
+def test_the_installed_commands_evolve_and_plot_from_an_empty_folder(installed):
+    import imageio.v3 as iio
+    python, empty = installed
+    bin_dir = os.path.dirname(python)
+    folder = str(empty / "commands")
+    tiny_cartpole(folder)
+    out = run([os.path.join(bin_dir, "evorobotpy"), "-f", "cartpole.ini", "-s", "1", "-w", "1"],
+              cwd=folder).stdout
+    assert "Seed 1 " in out and "save data" in out
+    plotted = run([os.path.join(bin_dir, "evorobotpy-plotstat"), "statS1.npy"], cwd=folder).stdout
+    assert plotted == "no display: plot saved to statS1.png\n"
+    png = open(os.path.join(folder, "statS1.png"), "rb").read()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    image = iio.imread(png)[..., :3].astype(int)
+    assert image.shape == (480, 640, 3)                           # matplotlib's 6.4 x 4.8 in at 100 dpi
+    red = (image[..., 0] > 200) & (image[..., 1] < 60) & (image[..., 2] < 60)     # bestfit
+    blue = (image[..., 2] > 200) & (image[..., 0] < 60) & (image[..., 1] < 60)    # bestgfit
+    assert red.sum() > 200 and blue.sum() > 200
+    os.remove(os.path.join(folder, "statS1.png"))
+    run([python, "-m", "evorobotpy.plotstat", "statS1.npy"], cwd=folder)
+    assert open(os.path.join(folder, "statS1.png"), "rb").read() == png
+    shutil.rmtree(folder)
+
+
+def test_every_installed_command_names_itself(installed):
+    python, empty = installed
+    bin_dir = os.path.dirname(python)
+    for command in COMMANDS:
+        assert os.access(os.path.join(bin_dir, command), os.X_OK), command
+    helped = run([os.path.join(bin_dir, "evorobotpy"), "-h"], cwd=empty).stdout
+    assert "    evorobotpy -f acrobot.ini -s 11" in helped and "../bin/" not in helped
+    bad = run([os.path.join(bin_dir, "evorobotpy-plotstat"), "statS9.npy"], cwd=empty, status=2)
+    assert bad.stderr.startswith("evorobotpy-plotstat: error: ") and len(bad.stderr.splitlines()) == 1
+    bad = run([python, "-m", "evorobotpy.plotstat", "statS9.npy"], cwd=empty, status=2)
+    assert bad.stderr.startswith("python -m evorobotpy.plotstat: error: ")
+    rl = run([os.path.join(bin_dir, "evorobotpy-rl"), "-h"], cwd=empty).stdout
+    assert rl.startswith("usage: evorobotpy-rl ") and "evorobotpy-rl --env CartPole-v1" in rl
+    demo = run([os.path.join(bin_dir, "evorobotpy-testnet")], cwd=empty).stdout
+    assert demo.count("step ") == 10

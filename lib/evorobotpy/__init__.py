@@ -16,7 +16,9 @@ The modules, each with one job:
     seeding, files, errors         random streams, atomic files, one-line user errors
     renderworld, display, plotting drawing the robot worlds, plots
     api          evolve(): a whole run from Python, without an .ini file (doc/api.md)
-    cli, rl, plotstat, plotave, plotrl   the command lines of bin/
+    cli, rl, plotstat, plotave, plotrl, testnet   the command lines (bin/ and the
+                 installed commands evorobotpy, evorobotpy-plotstat, ...)
+    invocation   how a command line names itself in its help and error lines
 
 The compiled modules keep their own top-level names: net, ErDpole, ErDiscrim, ErPredprey.
 Importing this package loads nothing else (no numpy), so the command line can set its

@@ -22,10 +22,16 @@ import os
 
 from evorobotpy import config as configuration
 from evorobotpy.errors import UsageError, run_script
+from evorobotpy.invocation import program_name, usage
 
 VALUE_FLAGS = {"-f": "inifile", "-s": "seed", "-n": "replications", "-a": "algo", "-d": "outdir",
                "-o": "video", "-w": "workers"}
 TEST_FLAGS = {"-t": 1, "-T": 2}
+SCRIPT = "es.py"        # the script in bin/; the help names the command as it was typed
+
+
+def see_help() -> str:
+    return f"(see {program_name(SCRIPT)} -h)"
 
 
 class Arguments:
@@ -47,7 +53,7 @@ def parse_arguments(argv: list) -> "Arguments":
         flag = argv[i]
         if flag in VALUE_FLAGS:
             if i + 1 >= len(argv):
-                raise UsageError(f"{flag} needs a value (see es.py -h)")
+                raise UsageError(f"{flag} needs a value {see_help()}")
             setattr(args, VALUE_FLAGS[flag], argv[i + 1])
             i += 2
         elif flag in TEST_FLAGS:
@@ -57,7 +63,7 @@ def parse_arguments(argv: list) -> "Arguments":
                 i += 1
             i += 1
         else:
-            raise UsageError(f"unrecognised argument {flag!r} (see es.py -h)")
+            raise UsageError(f"unrecognised argument {flag!r} {see_help()}")
     for name in ("seed", "replications", "workers"):
         value = getattr(args, name)
         try:
@@ -65,7 +71,7 @@ def parse_arguments(argv: list) -> "Arguments":
         except ValueError:
             raise UsageError(f"-{name[0]} expects an integer, got {value!r}") from None
     if args.inifile is None:
-        raise UsageError("no experiment given: use -f FILE.ini (see es.py -h)")
+        raise UsageError(f"no experiment given: use -f FILE.ini {see_help()}")
     if not args.test and args.seed <= 0:
         raise UsageError(f"evolution needs a seed greater than 0 (got -s {args.seed})")
     if args.replications < 1:
@@ -77,7 +83,7 @@ def parse_arguments(argv: list) -> "Arguments":
 
 def main(argv: list) -> int:
     if not argv or argv[0] in ("-h", "--help"):
-        print(__doc__)
+        print(usage(__doc__, SCRIPT))
         print(configuration.describe_options())   # as the original, every .ini option
         return 0
     args = parse_arguments(argv)
@@ -117,6 +123,7 @@ def limit_blas_threads() -> None:
 
 
 def run() -> None:
-    """The command line (bin/es.py, python -m evorobotpy): exits with main's status."""
+    """The command line (bin/es.py, evorobotpy, python -m evorobotpy): exits with main's status."""
     limit_blas_threads()
-    run_script(main, "es.py", on_interrupt="interrupted (the last checkpoint is kept; run again to resume)")
+    run_script(main, program_name(SCRIPT),
+               on_interrupt="interrupted (the last checkpoint is kept; run again to resume)")

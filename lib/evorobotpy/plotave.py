@@ -6,10 +6,14 @@ and writes the values, one per line, to <folder name>.st (for statistical tests)
 """
 import glob
 import os
+import sys
 
 import numpy as np
 
 from evorobotpy.errors import run_script
+from evorobotpy.invocation import program_name, usage
+
+SCRIPT = "plotave.py"    # the script in bin/
 
 
 def bestgfit(path):
@@ -17,10 +21,14 @@ def bestgfit(path):
     return float(tokens[tokens.index("bestgfit") + 1])
 
 
-def main():
+def main(argv):
+    if argv[:1] in (["-h"], ["--help"]):
+        print(usage(__doc__, SCRIPT))
+        return 0
     paths = sorted(p for p in glob.glob("S*.fit"))
     if not paths:
-        print("plotave.py: no S*.fit file here; run it in an experiment folder after es.py -n N")
+        print(f"{program_name(SCRIPT)}: no S*.fit file here; run it in an experiment folder after "
+              f"evolving replications (-n N)", file=sys.stderr)
         return 2
     values = np.array([bestgfit(p) for p in paths])
     print(f"Average Generalization: {values.mean():.2f} +-{values.std():.2f} ({len(paths)} S*.fit files)")
@@ -31,5 +39,10 @@ def main():
 
 
 def run():
-    """The command line (plotave.py): exits with main's status."""
-    run_script(lambda argv: main(), "plotave.py", catch=(OSError, ValueError, IndexError))
+    """The command line (bin/plotave.py, evorobotpy-plotave, python -m evorobotpy.plotave):
+    exits with main's status."""
+    run_script(main, program_name(SCRIPT), catch=(OSError, ValueError, IndexError))
+
+
+if __name__ == "__main__":
+    run()

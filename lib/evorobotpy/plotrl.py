@@ -16,8 +16,10 @@ import os
 import sys
 
 from evorobotpy.errors import run_script
+from evorobotpy.invocation import program_name, usage
 from evorobotpy.plotting import pyplot, show_or_save
 
+SCRIPT = "plotrl.py"     # the script in bin/, as the docstring writes it
 STEPS = "time/total_timesteps"
 RETURN = "rollout/ep_rew_mean"
 
@@ -44,14 +46,14 @@ def curve_label(path):
 
 def main(argv):
     if argv and argv[0] in ("-h", "--help"):
-        print(__doc__)
+        print(usage(__doc__, SCRIPT))
         return 0
     png = None
     if len(argv) >= 2 and argv[0] == "-o":
         png, argv = argv[1], argv[2:]
     paths = argv or sorted(glob.glob("progress.csv") + glob.glob("*/progress.csv"))
     if not paths:
-        print("plotrl.py: no progress.csv here nor in a folder below", file=sys.stderr)
+        print(f"{program_name(SCRIPT)}: no progress.csv here nor in a folder below", file=sys.stderr)
         return 2
     curves = [(path, *load_progress(path)) for path in paths]
     plt = pyplot()
@@ -61,7 +63,7 @@ def main(argv):
         png = (os.path.join(os.path.dirname(paths[0]), "progress.png") if len(paths) == 1
                else "progress.png")
     if all(not steps for _, steps, _ in curves):
-        print("plotrl.py: warning: no episode has ended yet, the plot is empty", file=sys.stderr)
+        print(f"{program_name(SCRIPT)}: warning: no episode has ended yet, the plot is empty", file=sys.stderr)
     plt.xlabel("environment steps")
     plt.ylabel("mean training return (last 100 episodes)")
     plt.title("PPO learning curves" if len(paths) > 1 else curve_label(paths[0]))
@@ -71,5 +73,10 @@ def main(argv):
 
 
 def run():
-    """The command line (plotrl.py): exits with main's status."""
-    run_script(main, "plotrl.py", catch=(OSError, ValueError))
+    """The command line (bin/plotrl.py, evorobotpy-plotrl, python -m evorobotpy.plotrl):
+    exits with main's status."""
+    run_script(main, program_name(SCRIPT), catch=(OSError, ValueError))
+
+
+if __name__ == "__main__":
+    run()

@@ -21,8 +21,10 @@ import re
 import numpy as np
 
 from evorobotpy.errors import run_script
+from evorobotpy.invocation import program_name, usage
 from evorobotpy.plotting import pyplot, show_or_save
 
+SCRIPT = "plotstat.py"    # the script in bin/, as the docstring writes it
 COLUMNS = 6   # steps, bestfit, bestgfit, average, centroid, best sample
 
 
@@ -98,9 +100,12 @@ TABLES = {"--passed": (print_passed, "500,1000"), "--at": (print_at, "1,10,50 (m
 
 
 def main(argv):
+    if argv[:1] in (["-h"], ["--help"]):
+        print(usage(__doc__, SCRIPT))
+        return 0
     if argv[:1] and argv[0] in TABLES:
         if len(argv) < 2:
-            print(__doc__)
+            print(usage(__doc__, SCRIPT))
             return 2
         print_table, example = TABLES[argv[0]]
         print_table(parse_numbers(argv[1], argv[0], example), stat_files(argv[2:]))
@@ -121,7 +126,7 @@ def main(argv):
         plt.title(argv[0])
         png = argv[0].rsplit(".", 1)[0] + ".png"
     else:
-        print(__doc__)
+        print(usage(__doc__, SCRIPT))
         return 2
     plt.xlabel("environment steps")
     plt.ylabel("fitness")
@@ -131,5 +136,10 @@ def main(argv):
 
 
 def run():
-    """The command line (plotstat.py): exits with main's status."""
-    run_script(main, "plotstat.py", catch=(OSError, ValueError))
+    """The command line (bin/plotstat.py, evorobotpy-plotstat, python -m evorobotpy.plotstat):
+    exits with main's status."""
+    run_script(main, program_name(SCRIPT), catch=(OSError, ValueError))
+
+
+if __name__ == "__main__":
+    run()

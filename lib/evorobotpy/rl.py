@@ -47,7 +47,9 @@ from evorobotpy import display
 from evorobotpy import seeding
 from evorobotpy.envnames import ER_TASKS, resolve_gym_id
 from evorobotpy.errors import UsageError, run_script
+from evorobotpy.invocation import program_name, usage
 
+SCRIPT = "rl.py"         # the script in bin/, as the docstring writes it
 PPO_NAMES = ("ppo2", "ppo")
 # algorithms of the guide's baselines command line that are not provided here
 OTHER_BASELINES = ("a2c", "acer", "acktr", "ddpg", "deepq", "gail", "her", "ppo1", "trpo_mpi")
@@ -62,7 +64,7 @@ class Parser(argparse.ArgumentParser):
     """argparse whose errors are a single line on stderr (exit status 2)."""
 
     def error(self, message):
-        raise UsageError(f"{message} (see rl.py -h)")
+        raise UsageError(f"{message} (see {self.prog} -h)")
 
 
 def number(text):
@@ -77,7 +79,8 @@ def number(text):
 
 
 def parse_arguments(argv):
-    p = Parser(prog="rl.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(prog=program_name(SCRIPT), description=usage(__doc__, SCRIPT),
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--alg", default="ppo2", help="algorithm: ppo2 (or ppo), Stable-Baselines3's PPO")
     p.add_argument("--network", default="mlp",
                    help="policy network: mlp (the baselines' default; its shape: --num_layers, --num_hidden)")
@@ -292,7 +295,7 @@ def play(model, statistics, env_id, args):
 
 def main(argv):
     if not argv:
-        print(__doc__)
+        print(usage(__doc__, SCRIPT))
         return 0
     args = parse_arguments(argv)
     env_id = resolve_env_id(args.env, args.imports)
@@ -319,5 +322,9 @@ def main(argv):
 
 
 def run():
-    """The command line (rl.py): exits with main's status."""
-    run_script(main, "rl.py")
+    """The command line (bin/rl.py, evorobotpy-rl, python -m evorobotpy.rl): exits with main's status."""
+    run_script(main, program_name(SCRIPT))
+
+
+if __name__ == "__main__":
+    run()
