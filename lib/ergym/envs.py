@@ -13,10 +13,11 @@ random in a task (start states, sensor noise) comes from that generator, so the 
 seed and actions give the same episode.
 
 Rendering uses the toolkit's drawing code (evorobotpy.renderworld, loaded by
-`ergym._renderworld`): "rgb_array" returns the frame of renderWorld's Canvas (the
-task's drawing records scaled to fill the frame, with the infrared rays, a scale bar,
-labelled bars for the observation, in red, and the last action, in blue, and the step
-and return); "human" shows the same frames in a pyglet window, paced at
+`ergym._renderworld`): "rgb_array" returns the frame of renderworld's Canvas (the
+task's world scaled to fill the frame below the bars, its robot and objects named, the
+infrared rays drawn to what they meet, a scale bar, rows of bars with a zero line and a
++-1 scale for the observation, in red, and the last action, in blue, and the step and
+return); "human" shows the same frames in a pyglet window, paced at
 `metadata["render_fps"]`.
 """
 import time
@@ -125,7 +126,7 @@ class ErTaskEnv(gym.Env):
         self.task.render()
         name = self.spec.id if self.spec else type(self).__name__
         return self._canvas.draw_scene(self._dobj, name, ob=self._obs, ac=self._act,
-                                       step=self._steps, fitness=self._return)
+                                       step=self._steps, fitness=self._return, world=self.task_module)
 
     def _show(self, frame):
         if self._window is None:

@@ -169,7 +169,7 @@ def best_against_best(arena, args, g, k, render):
 def render_matches(arena, args, predators, prey, pred_ids, prey_ids):
     from evorobotpy import renderworld
     recorder = replay.make_recorder(args.video) if args.video else None
-    renderer = renderworld.Renderer(window=display.available(), recorder=recorder)
+    renderer = renderworld.Renderer(window=display.available(), recorder=recorder, world="ErPredprey")
     policy, results = arena.policy, np.empty((len(predators), len(prey)))
     try:
         for a, predator in enumerate(predators):

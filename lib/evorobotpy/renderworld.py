@@ -1,7 +1,10 @@
 """Draws the world of an Er task so that it explains itself: the arena scaled to fill the
-frame, each infrared sensor's ray shaded by its activation, labelled bars for the
-observation, hidden and action values, a scale bar in millimetres (metres for ErDpole), and
-the trial, step and fitness.
+frame below the bars, each infrared sensor's ray drawn to where it meets a wall, the
+cylinder or the other robot and shaded by its activation, the objects and robots named
+(robot, cylinder and its reward zone; predator and prey), rows of bars for the
+observation, hidden and action values (a zero line, a +-1 scale, a label per row and one
+group per robot), a scale bar in millimetres (metres for ErDpole), and the trial, step and
+fitness.
 
 One drawing code for every output: `Canvas.draw_scene` rasterises the scene into an RGB
 NumPy array (pure NumPy, no display needed). A pyglet window, opened lazily when a display
@@ -14,18 +17,22 @@ coordinates in pixels with y up, colours RGB in [0, 1] (lib/common/records.h):
   2 line      x1, y1, x2, y2, r, g, b
   3 disk      x, y, radius, -, r, g, b
   4 rectangle x1, y1, x2, y2 (opposite corners), r, g, b
-  5 ray       sensor x, y, ray-end x, y, r, g, b, activation in [0, 1]
+  5 ray       sensor x, y, end of the sensor's range x, y, r, g, b, activation in [0, 1]
   6 scale     pixels per mm, 1 to label in metres (0: millimetres)
 Shapes (1-4) are mapped into the world area of the frame as one block, keeping their
-proportions; `Canvas.draw_objects` draws records at their own coordinates.
+proportions; `Canvas.draw_objects` draws records at their own coordinates. A ray is drawn
+from the sensor to the first line, disk or other robot it meets within its range, found
+from the records themselves. The records do not say what an object is: a `Legend` (one
+per task, in LEGENDS, chosen by the `world` argument) names them.
 
 Usage: `update(objs, info, ob, ac, nact, trial=, step=, fitness=)` after each step (the
 window opens on the first call when a display exists). Headless, record instead:
-`configure(window=False, record="episode.gif")` before the episode, `close()` after it to
-write the file; `save_png(last_frame(), "frame.png")` keeps one frame.
+`configure(window=False, record="episode.gif", world="ErDiscrim")` before the episode,
+`close()` after it to write the file; `save_png(last_frame(), "frame.png")` keeps one frame.
 """
 import importlib.util
 import os
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -34,22 +41,62 @@ from evorobotpy import display
 WIDTH, HEIGHT = 610, 510
 RECORD_SIZE = 10
 BAR_SCALE = 15.0            # px per unit of value; bars are clipped to +-1 to keep rows apart
-BARS_X = 90.0               # the bars start right of their labels
-BARS_WIDTH = WIDTH - BARS_X - 10
-BAR_ROWS = (("observation", 450.0), ("hidden", 415.0), ("action", 380.0))  # label, baseline
+BARS_X = 100.0              # the bars start right of their labels and scale
+BARS_RIGHT = WIDTH - 10.0
+BARS_WIDTH = BARS_RIGHT - BARS_X
+GROUP_GAP = 16.0            # px between the bar groups of different robots
 LABEL_X = 4.0
-WORLD_BOX = (10.0, 30.0, WIDTH - 10.0, 360.0)   # xmin, ymin, xmax, ymax of the world area
+TITLE_BASELINE = 494.0      # the text line: trial, step, fitness
+ROWS_TOP = 484.0            # the top of the first row of bars
+ROW_GAP = 12.0              # px between rows (and between the last row and the world)
+GROUP_LABEL_HEIGHT = 12.0   # room above a row for its groups' names
+WORLD_BOTTOM = 28.0         # the world area ends above the scale bar
+MARGIN = 10.0               # left and right of the world area
 SCALE_BAR_POS = (10.0, 10.0)                    # left end, y of the scale bar
 SCALE_BAR_TARGET = 120.0    # px: the bar takes the round length closest below this
-INFO_POS = (4.0, 492.0)
+FONT_SIZE = 11
+WORD_GAP = 4.0              # px per space between words (the default font's space is 2 px)
 LINE_WIDTH = 1.5
 RAY_IDLE = (225, 225, 225)  # a ray's colour at activation 0; its record colour at 1
+RAY_EPSILON = 1e-9          # a ray leaving its own robot's body does not meet it again
 
 WHITE = (255, 255, 255)
 RED = (255, 0, 0)
 BLUE = (0, 0, 255)
 GREY = (128, 128, 128)
+DARK_GREY = (80, 80, 80)
 BLACK = (0, 0, 0)
+ZONE_FILL = (224, 243, 224)
+ZONE_EDGE = (90, 170, 90)
+
+
+@dataclass(frozen=True)
+class Legend:
+    """What the records of one task's world are. robots: the names of the robot records, in
+    order (also the bar groups: one per robot); disks: the names of the disk records, in
+    order (None: unnamed); zone: (disk index, radius in mm, name) of a disk around which
+    the task rewards the robot's centre, drawn under everything."""
+    robots: tuple = ()
+    disks: tuple = ()
+    zone: tuple = None
+
+
+LEGENDS = {
+    # ErDiscrim rewards a step that ends with the robot's centre within 100 mm of the
+    # cylinder's centre (lib/robot-env/erdiscrim.h, kNearDistance)
+    "ErDiscrim": Legend(robots=("robot",), disks=("cylinder",), zone=(0, 100.0, "reward zone")),
+    "ErPredprey": Legend(robots=("predator", "prey")),
+    "ErDpole": Legend(),
+}
+
+
+def legend_of(world):
+    """The Legend of a task name (an es.py environment name or a Gymnasium id such as
+    ErDiscrim-v0), or an empty one."""
+    if isinstance(world, Legend):
+        return world
+    name = (world or "").split("-v")[0]
+    return LEGENDS.get(name, Legend())
 
 
 def display_available():
@@ -61,8 +108,10 @@ def record_colour(rec):
     return tuple(int(round(255 * min(1.0, max(0.0, float(c))))) for c in rec[5:8])
 
 
-def bar_width(count):
-    return float(np.clip(BARS_WIDTH / count, 1.0, 20.0)) if count else 0.0
+def bar_width(count, groups=1):
+    """The width of each of `count` bars split in `groups` groups across the bar area."""
+    room = BARS_WIDTH - (groups - 1) * GROUP_GAP
+    return float(np.clip(room / count, 1.0, 20.0)) if count else 0.0
 
 
 def ray_colour(rec):
@@ -98,10 +147,84 @@ def shapes_bounds(records):
     return min(xs), min(ys), max(xs), max(ys)
 
 
+# --- where a ray meets the world -------------------------------------------------------
+
+def _segment_hit(sx, sy, dx, dy, x1, y1, x2, y2):
+    """The fraction t of the ray (s + t d) at which it crosses the segment, or None."""
+    ex, ey = x2 - x1, y2 - y1
+    denom = dx * ey - dy * ex
+    if denom == 0.0:        # parallel
+        return None
+    t = ((x1 - sx) * ey - (y1 - sy) * ex) / denom
+    u = ((x1 - sx) * dy - (y1 - sy) * dx) / denom
+    return t if 0.0 <= u <= 1.0 else None
+
+
+def _circle_hit(sx, sy, dx, dy, cx, cy, radius):
+    """The first fraction t > 0 at which the ray enters the circle, or None."""
+    fx, fy = sx - cx, sy - cy
+    a = dx * dx + dy * dy
+    b = 2.0 * (fx * dx + fy * dy)
+    c = fx * fx + fy * fy - radius * radius
+    disc = b * b - 4.0 * a * c
+    if a == 0.0 or disc < 0.0:
+        return None
+    root = np.sqrt(disc)
+    for t in ((-b - root) / (2.0 * a), (-b + root) / (2.0 * a)):
+        if t > RAY_EPSILON:
+            return t
+    return None
+
+
+def ray_end(ray, records):
+    """(x, y, met) where the ray record meets the first line, disk or robot (other than the
+    one it leaves) of `records` within its range; else the end of the range, met False."""
+    sx, sy, ex, ey = (float(v) for v in ray[1:5])
+    dx, dy = ex - sx, ey - sy
+    nearest = 1.0
+    for rec in records:
+        kind, t = int(rec[0]), None
+        if kind == 2:
+            t = _segment_hit(sx, sy, dx, dy, *rec[1:5])
+        elif kind in (1, 3):
+            t = _circle_hit(sx, sy, dx, dy, rec[1], rec[2], rec[3])
+        elif kind == 4:
+            corners = ((rec[1], rec[2]), (rec[3], rec[2]), (rec[3], rec[4]), (rec[1], rec[4]))
+            hits = [_segment_hit(sx, sy, dx, dy, *a, *b) for a, b in zip(corners, corners[1:] + corners[:1])]
+            hits = [h for h in hits if h is not None and h > RAY_EPSILON]
+            t = min(hits) if hits else None
+        if t is not None and RAY_EPSILON < t < nearest:
+            nearest = t
+    return sx + nearest * dx, sy + nearest * dy, nearest < 1.0
+
+
+def _boxes_meet(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def _box_meets_circle(box, cx, cy, radius):
+    nearest_x, nearest_y = min(max(cx, box[0]), box[2]), min(max(cy, box[1]), box[3])
+    return (nearest_x - cx) ** 2 + (nearest_y - cy) ** 2 < radius ** 2
+
+
+def _box_meets_segment(box, x1, y1, x2, y2):
+    """Whether the segment crosses the box (Liang-Barsky clipping)."""
+    t0, t1, dx, dy = 0.0, 1.0, x2 - x1, y2 - y1
+    for p, q in ((-dx, x1 - box[0]), (dx, box[2] - x1), (-dy, y1 - box[1]), (dy, box[3] - y1)):
+        if p == 0:
+            if q < 0:
+                return False
+        elif p < 0:
+            t0 = max(t0, q / p)
+        else:
+            t1 = min(t1, q / p)
+    return t0 <= t1
+
+
 class View:
     """Maps record coordinates into the world area: one zoom for x and y, centred."""
 
-    def __init__(self, bounds, box=WORLD_BOX):
+    def __init__(self, bounds, box):
         xmin, ymin, xmax, ymax = bounds
         width, height = max(xmax - xmin, 1e-9), max(ymax - ymin, 1e-9)
         self.zoom = min((box[2] - box[0]) / width, (box[3] - box[1]) / height)
@@ -142,6 +265,49 @@ def world_records(objs):
     return records
 
 
+# --- the layout of the bars ------------------------------------------------------------
+
+@dataclass
+class BarRow:
+    """One row of bars: its label, colour, zero line (y) and groups, each (name, values,
+    x of its first bar, x after its last bar)."""
+    label: str
+    colour: tuple
+    zero: float
+    groups: list
+
+
+def bar_rows(ob, hidden, ac, names):
+    """The rows of the groups given (observation, hidden, action), top down, each split
+    into one group per robot when `names` has several and the values divide evenly."""
+    given = [(label, values, colour) for label, values, colour in
+             (("observation", ob, RED), ("hidden", hidden, GREY), ("action", ac, BLUE)) if values is not None]
+    given = [(label, np.asarray(values, dtype=np.float64).reshape(-1), colour) for label, values, colour in given]
+    named = len(names) > 1 and all(values.size % len(names) == 0 for _, values, _ in given)
+    rows, top = [], ROWS_TOP
+    for label, values, colour in given:
+        parts = np.split(values, len(names)) if named else [values]
+        labels = names if named else [None]
+        if named:
+            top -= GROUP_LABEL_HEIGHT
+        zero = top - BAR_SCALE
+        width = bar_width(values.size, len(parts))
+        groups, x = [], BARS_X
+        for name, part in zip(labels, parts):
+            groups.append((name, part, x, x + width * part.size))
+            x += width * part.size + GROUP_GAP
+        rows.append(BarRow(label, colour, zero, groups))
+        top = zero - BAR_SCALE - ROW_GAP
+    return rows
+
+
+def world_box(rows):
+    """xmin, ymin, xmax, ymax of the world area: below the last row of bars, above the
+    scale bar."""
+    top = (rows[-1].zero - BAR_SCALE - ROW_GAP) if rows else ROWS_TOP
+    return (MARGIN, WORLD_BOTTOM, WIDTH - MARGIN, top)
+
+
 class Canvas:
     """An RGB image with y pointing up (row 0 of `frame` is the top line, as in image files).
     A pixel is painted when its centre lies inside the shape."""
@@ -151,7 +317,12 @@ class Canvas:
         self.frame = np.empty((height, width, 3), np.uint8)
         self._font = None
         self.view = None         # how the last scene was mapped into the frame
+        self.box = None          # the world area of the last scene
+        self.rows = []           # the bar rows of the last scene
         self.scale_bar = None    # (millimetres, pixels) of the last scale bar
+        self.rays = []           # (x, y, met) of each ray's drawn end, in frame coordinates
+        self.labels = []         # (name, (x0, y0, x1, y1)) of each name written in the world
+        self.zone = None         # (x, y, radius) of the reward zone drawn, in frame coordinates
         self.clear()
 
     def clear(self, colour=WHITE):
@@ -209,13 +380,32 @@ class Canvas:
             dist2 = (xs - (x1 + t * dx)) ** 2 + (ys - (y1 + t * dy)) ** 2
             self._paint(box, dist2 <= half * half, colour)
 
-    def text(self, x, y, string, colour=BLACK):
-        """Text whose baseline starts at (x, y); skipped if Pillow is missing."""
-        if not string or importlib.util.find_spec("PIL") is None:
+    # --- text ------------------------------------------------------------------------
+    def font(self):
+        """The font of every text, or None without Pillow."""
+        if self._font is None and importlib.util.find_spec("PIL") is not None:
+            from PIL import ImageFont
+            try:
+                self._font = ImageFont.load_default(size=FONT_SIZE)
+            except TypeError:                  # Pillow < 10.1: the bitmap font, one size
+                self._font = ImageFont.load_default()
+        return self._font
+
+    def text_width(self, string):
+        """The width in px that `text` gives `string` (0 without Pillow)."""
+        font = self.font()
+        if font is None or not string:
+            return 0.0
+        words = str(string).split(" ")
+        return sum(font.getlength(w) for w in words) + WORD_GAP * (len(words) - 1)
+
+    def text(self, x, y, string, colour=BLACK, halo=False):
+        """Text whose baseline starts at (x, y), each space WORD_GAP wide; with `halo`, a white
+        outline keeps it readable over lines. Skipped if Pillow is missing."""
+        font = self.font()
+        if not string or font is None:
             return
-        from PIL import Image, ImageDraw, ImageFont
-        if self._font is None:
-            self._font = ImageFont.load_default()
+        from PIL import Image, ImageDraw
         # draw on a strip around the baseline only: converting the whole frame is slow
         top = max(0, int(self.height - y) - 16)
         bottom = min(self.height, int(self.height - y) + 6)
@@ -223,19 +413,54 @@ class Canvas:
             return
         strip = Image.fromarray(self.frame[top:bottom])
         draw = ImageDraw.Draw(strip)
-        baseline = (x, self.height - y - top)
-        try:
-            draw.text(baseline, str(string), fill=colour, font=self._font, anchor="ls")
-        except (ValueError, TypeError):  # bitmap fonts know no anchors: place the top-left
-            draw.text((baseline[0], baseline[1] - 10), str(string), fill=colour, font=self._font)
+        stroke = {"stroke_width": 2, "stroke_fill": WHITE} if halo else {}
+        cursor = x
+        for word in str(string).split(" "):
+            if word:
+                baseline = (cursor, self.height - y - top)
+                try:
+                    draw.text(baseline, word, fill=colour, font=font, anchor="ls", **stroke)
+                except (ValueError, TypeError):  # bitmap fonts know no anchors: place the top-left
+                    draw.text((baseline[0], baseline[1] - 10), word, fill=colour, font=font)
+                cursor += font.getlength(word)
+            cursor += WORD_GAP
         self.frame[top:bottom] = np.asarray(strip)
+
+    def place_labels(self, objects, lines=()):
+        """Writes each (x, y, radius, name) beside its round object: on the first side (right,
+        left, above, below) where it stays in the frame, off the `lines` (x1, y1, x2, y2: the
+        walls) and clear of the other objects and of the labels already placed."""
+        taken = []              # boxes (x0, y0, x1, y1) of labels placed so far
+        self.labels = []
+        for i, (x, y, radius, name) in enumerate(objects):
+            width, height = self.text_width(name), 9.0
+            sides = ((x + radius + 4, y - 4), (x - radius - 4 - width, y - 4),
+                     (x - width / 2, y + radius + 4), (x - width / 2, y - radius - 4 - height))
+            chosen = sides[0]
+            for left, base in sides:
+                box = (left, base - 2, left + width, base + height)
+                inside = box[0] >= 2 and box[2] <= self.width - 2 and box[1] >= 0 and box[3] <= self.height
+                clear = not any(_boxes_meet(box, other) for other in taken) and not any(
+                    _box_meets_circle(box, ox, oy, oradius)
+                    for j, (ox, oy, oradius, _) in enumerate(objects) if j != i) and not any(
+                    _box_meets_segment(box, *line) for line in lines)
+                if inside and clear:
+                    chosen = (left, base)
+                    break
+            taken.append((chosen[0], chosen[1] - 2, chosen[0] + width, chosen[1] + height))
+            self.labels.append((name, taken[-1]))
+            self.text(chosen[0], chosen[1], name, DARK_GREY, halo=True)
 
     # --- the scene -----------------------------------------------------------------
     def draw_objects(self, records):
-        """Draws the records at their own coordinates: rays first, under the shapes."""
+        """Draws the records at their own coordinates: rays first, under the shapes, each to
+        where it meets a shape (ends kept in `self.rays`)."""
+        self.rays = []
         for rec in records:
             if int(rec[0]) == 5:
-                self.line(rec[1], rec[2], rec[3], rec[4], ray_colour(rec), width=2.0)
+                x, y, met = ray_end(rec, records)
+                self.rays.append((x, y, met))
+                self.line(rec[1], rec[2], x, y, ray_colour(rec), width=2.0)
         for rec in records:
             kind, colour = int(rec[0]), record_colour(rec)
             if kind == 1:
@@ -248,19 +473,39 @@ class Canvas:
             elif kind == 4:
                 self.fill_rect(rec[1], rec[2], rec[3], rec[4], colour)
 
-    def draw_world(self, records):
-        """Draws the records scaled to fill the world area; remembers the mapping in
-        `self.view` (None when there are no shapes) and draws the scale bar."""
+    def draw_world(self, records, box=None, legend=Legend()):
+        """Draws the records scaled to fill the world area `box`, with the legend's reward
+        zone under them and its names beside them; remembers the mapping in `self.view`
+        (None when there are no shapes) and draws the scale bar."""
+        self.box = box or world_box([])
+        self.labels, self.rays = [], []
         bounds = shapes_bounds(records)
-        self.view = View(bounds) if bounds else None
+        self.view = View(bounds, self.box) if bounds else None
         self.scale_bar = None
         if self.view is None:
             return
         placed = [self.view.record(rec) for rec in records]
+        scales = [rec for rec in placed if int(rec[0]) == 6 and rec[1] > 0]
+        robots = [rec for rec in placed if int(rec[0]) == 1]
+        disks = [rec for rec in placed if int(rec[0]) == 3]
+        zone = self.zone = None
+        if legend.zone and scales and legend.zone[0] < len(disks):
+            index, mm, name = legend.zone
+            zone = (disks[index][1], disks[index][2], mm * scales[0][1], name)
+            self.zone = zone[:3]
+            self.fill_disk(zone[0], zone[1], zone[2], ZONE_FILL)
+            self.ring(zone[0], zone[1], zone[2], ZONE_EDGE, width=1.0)
         self.draw_objects(placed)
-        for rec in placed:
-            if int(rec[0]) == 6 and rec[1] > 0:
-                self.draw_scale_bar(rec[1], bool(rec[2]))
+        named = [*zip(robots, legend.robots), *zip(disks, legend.disks)]
+        self.place_labels([(rec[1], rec[2], rec[3], name) for rec, name in named if name],
+                          [rec[1:5] for rec in placed if int(rec[0]) == 2])
+        if zone:
+            x, y, radius, name = zone
+            left, base = x - self.text_width(name) / 2, y + radius + 3
+            self.text(left, base, name, ZONE_EDGE, halo=True)
+            self.labels.append((name, (left, base - 2, left + self.text_width(name), base + 9)))
+        if scales:
+            self.draw_scale_bar(scales[0][1], bool(scales[0][2]))
 
     def draw_scale_bar(self, pixels_per_mm, in_metres):
         """A black bar of a round length, with its length as text; kept in `self.scale_bar`
@@ -274,33 +519,42 @@ class Canvas:
         self.text(x + length + 8, y, scale_label(mm, in_metres))
         self.scale_bar = (mm, length)
 
-    def draw_bars(self, values_and_colours, y, x0=BARS_X):
-        count = len(values_and_colours)
-        width = bar_width(count)
-        gap = 1.0 if width >= 3 else 0.0
-        for k, (value, colour) in enumerate(values_and_colours):
-            x = x0 + k * width
-            height = BAR_SCALE * float(np.clip(value, -1.0, 1.0))
-            self.fill_rect(x, y, x + width - gap, y + height, colour)
-
-    def draw_bar_rows(self, ob, hidden, ac):
-        """One labelled row of bars per group given: observation, hidden, action."""
-        for (label, y), values, colour in zip(BAR_ROWS, (ob, hidden, ac), (RED, GREY, BLUE)):
-            if values is None:
-                continue
-            values = np.asarray(values, dtype=np.float64).reshape(-1)
-            self.line(BARS_X, y, WIDTH - 10, y, GREY, width=1.0)   # the zero line
-            self.draw_bars([(v, colour) for v in values], y)
-            self.text(LABEL_X, y - 4, label)
+    def draw_bar_row(self, row):
+        """One row: its label, a +-1 scale left of the bars, and per group a zero line, the
+        bars (clipped to +-1) and the group's name above them."""
+        zero = row.zero
+        self.text(LABEL_X, zero - 4, row.label)
+        axis = BARS_X - 6
+        self.line(axis, zero - BAR_SCALE, axis, zero + BAR_SCALE, DARK_GREY, width=1.0)
+        for value, text in ((1, "1"), (0, "0"), (-1, "-1")):
+            y = zero + value * BAR_SCALE
+            self.line(axis - 3, y, axis, y, DARK_GREY, width=1.0)
+            if value:
+                self.text(axis - 5 - self.text_width(text), y - 4, text, DARK_GREY)
+        for name, values, x0, x1 in row.groups:
+            self.line(x0, zero, x1, zero, GREY, width=1.0)      # the zero line
+            width = (x1 - x0) / values.size if values.size else 0.0
+            gap = 1.0 if width >= 3 else 0.0
+            for k, value in enumerate(values):
+                x = x0 + k * width
+                height = BAR_SCALE * float(np.clip(value, -1.0, 1.0))
+                self.fill_rect(x, zero, x + width - gap, zero + height, row.colour)
+            if name:
+                self.text(x0, zero + BAR_SCALE + 3, name, DARK_GREY)
 
     def draw_scene(self, objs=None, info="", ob=None, ac=None, nact=None, trial=None, step=None,
-                   fitness=None):
+                   fitness=None, world=None):
         """Clears and draws the world, the bars and the text line; returns a copy of the
-        frame (HEIGHT x WIDTH x 3 uint8). nact: the network's (hidden) activations."""
+        frame (HEIGHT x WIDTH x 3 uint8). nact: the network's (hidden) activations; world:
+        the task's name (its Legend names the robots and objects and splits the bars per
+        robot)."""
+        legend = legend_of(world)
         self.clear()
-        self.draw_world(world_records(objs))
-        self.draw_bar_rows(ob, nact, ac)
-        self.text(INFO_POS[0], INFO_POS[1], info_line(info, trial, step, fitness))
+        self.rows = bar_rows(ob, nact, ac, legend.robots)
+        self.draw_world(world_records(objs), world_box(self.rows), legend)
+        for row in self.rows:
+            self.draw_bar_row(row)
+        self.text(LABEL_X, TITLE_BASELINE, info_line(info, trial, step, fitness))
         return self.frame.copy()
 
 
@@ -414,17 +668,20 @@ class Window:
 
 class Renderer:
     """Draws each update on a canvas, then shows it in a window and/or records it.
-    window: True, False, or None = open one (lazily) when a display exists."""
+    window: True, False, or None = open one (lazily) when a display exists; world: the
+    task's name, for its Legend."""
 
-    def __init__(self, window=None, recorder=None):
+    def __init__(self, window=None, recorder=None, world=None):
         self.want_window = display_available() if window is None else bool(window)
         self.window = None
         self.recorder = recorder
+        self.world = world
         self.canvas = Canvas()
         self.last_frame = None
 
     def update(self, objs, info, ob, ac, nact, trial=None, step=None, fitness=None):
-        self.last_frame = self.canvas.draw_scene(objs, info, ob, ac, nact, trial, step, fitness)
+        self.last_frame = self.canvas.draw_scene(objs, info, ob, ac, nact, trial, step, fitness,
+                                                 world=self.world)
         if self.want_window:
             if self.window is None:
                 self.window = Window()
@@ -445,14 +702,14 @@ class Renderer:
 _renderer = None
 
 
-def configure(window=None, record=None, fps=25, every=1):
+def configure(window=None, record=None, fps=25, every=1, world=None):
     """Sets up the module-level renderer used by `update` (replacing any previous one).
-    record: path of a .gif or .mp4 to write the frames to, or None."""
+    record: path of a .gif or .mp4 to write the frames to, or None; world: the task's name."""
     global _renderer
     if _renderer is not None:
         _renderer.close()
     recorder = FrameRecorder(record, fps=fps, every=every) if record else None
-    _renderer = Renderer(window=window, recorder=recorder)
+    _renderer = Renderer(window=window, recorder=recorder, world=world)
     return _renderer
 
 

@@ -90,7 +90,8 @@ def run(config, args) -> None:
         def watcher(trial, step, reward, total):
             recorder.append(policy.env.render())
     elif drawn_by_us:     # Er worlds and -T bars: renderWorld draws, in a window and/or a file
-        renderer = closing = renderworld.Renderer(window=display.available(), recorder=recorder)
+        renderer = closing = renderworld.Renderer(window=display.available(), recorder=recorder,
+                                                  world=config.adapt.environment)
 
         def watcher(trial, step, reward, total):
             objs = None
