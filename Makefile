@@ -14,7 +14,7 @@ $(VENV)/.installed: $(SOURCES)
 	$(PYTHON) -m pip install --upgrade pip
 	# the CPU build of torch first, so the rl extra does not pull a CUDA one
 	$(PYTHON) -m pip install "torch==2.13.0"
-	$(PYTHON) -m pip install -e ".[test,rl,ray,mujoco]" -e balance-bot
+	$(PYTHON) -m pip install -e ".[test,rl,ray,mujoco,pettingzoo]" -e balance-bot
 	touch $@
 
 demo: install

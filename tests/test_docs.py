@@ -273,7 +273,13 @@ API_DOC = os.path.join(DOC, "api.md")
 
 def api_examples():
     """{example name: [(file name or None, code)]} of the blocks marked <!-- example NAME [FILE] -->."""
-    examples, lines = {}, open(API_DOC).read().splitlines()
+    return marked_examples(API_DOC)
+
+
+def marked_examples(path):
+    """{example name: [(file name or None, code)]} of the blocks of `path` marked
+    <!-- example NAME [FILE] -->."""
+    examples, lines = {}, open(path).read().splitlines()
     for i, line in enumerate(lines):
         marker = re.match(r"<!-- example (\w+)(?: (\S+))? -->", line.strip())
         if marker:
@@ -334,3 +340,26 @@ def test_api_example_mujoco_evolves_hopper(tmp_path):
     result = run_es(["-f", name, "-s", "1"], str(tmp_path))
     assert result.returncode == 0, result.stderr
     assert "Environment Hopper-v5" in result.stdout and (tmp_path / "statS1.npy").exists()
+
+
+# --- (e) doc/environments.md: the examples of ErPredprey's environments -------------------
+
+ENVIRONMENTS_DOC = os.path.join(DOC, "environments.md")
+
+
+def test_environments_doc_has_the_predprey_examples():
+    assert set(marked_examples(ENVIRONMENTS_DOC)) == {"predprey_gym", "predprey_parallel"}
+
+
+def test_environments_example_gymnasium_predprey_runs_from_the_checkout():
+    (code,) = [c for _, c in marked_examples(ENVIRONMENTS_DOC)["predprey_gym"]]
+    out = run_python(code, ROOT)
+    score, how = re.fullmatch(r"the prey scored ([\d.]+) \((caught|never caught)\)\n", out).groups()
+    assert 0 < float(score) <= 1 and (how == "never caught") == (float(score) == 1.0)
+
+
+def test_environments_example_pettingzoo_predprey_runs(tmp_path):
+    pytest.importorskip("pettingzoo", reason="the pettingzoo extra is not installed")
+    (code,) = [c for _, c in marked_examples(ENVIRONMENTS_DOC)["predprey_parallel"]]
+    returns = eval(run_python(code, str(tmp_path)))
+    assert set(returns) == {"predator_0", "prey_0"} and sum(returns.values()) == pytest.approx(1.0)

@@ -5,7 +5,8 @@ Slow (it compiles the C++ modules and installs the dependencies, a few minutes f
 pip's cache), so the default suite skips it; `make test` (and so CI) runs it after the
 default suite. What it checks, each from an empty temporary folder:
   * `import net` and the network example of doc/evonet.md, and bin/testnet.py's demo;
-  * ErDpole-v0 and ErDiscrim-v0 through `import ergym`: reset, step, render as rgb_array;
+  * ErDpole-v0, ErDiscrim-v0 and ErPredprey-v0 through `import ergym`: reset, step, render
+    as rgb_array; ErPredprey's PettingZoo environment (the pettingzoo extra);
   * Stable-Baselines3 PPO trains on each for a few hundred steps;
   * `python -m evorobotpy -f <copied .ini> -s 1` evolves CartPole-v1 and writes the same
     statS1.npy, bestgS1.npy and console lines as bin/es.py run from the checkout;
@@ -46,7 +47,8 @@ def run(command, cwd, timeout=900, status=0):
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
-    """(python of a fresh venv with the wheel and the rl extra installed, an empty folder)."""
+    """(python of a fresh venv with the wheel and the rl and pettingzoo extras installed, an
+    empty folder)."""
     base = tmp_path_factory.mktemp("wheel")
     dist = base / "dist"
     run([sys.executable, "-m", "pip", "wheel", ".", "--no-deps", "-w", str(dist)], cwd=ROOT)
@@ -55,7 +57,7 @@ def installed(tmp_path_factory):
     venv.create(base / "venv", with_pip=True)
     python = str(base / "venv" / "bin" / "python")
     run([python, "-m", "pip", "install", "-q", TORCH], cwd=base)
-    run([python, "-m", "pip", "install", "-q", wheels[0] + "[rl]"], cwd=base)
+    run([python, "-m", "pip", "install", "-q", wheels[0] + "[rl,pettingzoo]"], cwd=base)
     empty = base / "empty"
     empty.mkdir()
     return python, empty
@@ -92,7 +94,7 @@ def test_the_guide_network_example_runs(installed):
 def test_er_environments_reset_step_and_render(installed):
     out = run_in(installed, """
         import gymnasium as gym, numpy as np, ergym
-        for name in ("ErDpole-v0", "ErDiscrim-v0"):
+        for name in ("ErDpole-v0", "ErDiscrim-v0", "ErPredprey-v0"):
             env = gym.make(name, render_mode="rgb_array")
             obs, info = env.reset(seed=1)
             obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
@@ -104,6 +106,16 @@ def test_er_environments_reset_step_and_render(installed):
             env.close()
     """)
     assert "ErDpole-v0 (510, 610, 3)" in out and "ErDiscrim-v0 (510, 610, 3)" in out
+    assert "ErPredprey-v0 (510, 610, 3)" in out
+    out = run_in(installed, """
+        import warnings
+        from pettingzoo.test import parallel_api_test
+        from ergym.multiagent import ErPredpreyParallelEnv
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            parallel_api_test(ErPredpreyParallelEnv(maxsteps=200), num_cycles=200)
+    """)
+    assert "Passed Parallel API test" in out
 
 
 def test_ppo_trains_on_the_er_environments(installed):

@@ -1,8 +1,9 @@
-"""Gymnasium environments around the C++ Er tasks (modules ErDpole and ErDiscrim).
+"""Gymnasium environments around the C++ Er tasks (modules ErDpole and ErDiscrim; ErPredprey
+in ergym.predprey).
 
 Each environment owns one task object (`PyErProblem`) and the NumPy buffers the task
-reads and writes: a float32 observation, a float32 action and an int32 done flag,
-registered once in the constructor. `step` copies the action into its buffer, lets the
+reads and writes: a float32 observation, a float32 action and an int32 done flag (every
+robot's, one after the other), registered once in the constructor. `step` copies the action into its buffer, lets the
 C++ task advance, and returns a copy of the observation buffer, so what the caller
 keeps is never overwritten by the next step.
 
@@ -37,7 +38,8 @@ class ErTaskEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
     task_module = None       # name of the compiled task module
-    ninputs = noutputs = 0
+    ninputs = noutputs = 0   # per robot
+    nrobots = 1
 
     def __init__(self, render_mode=None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -46,13 +48,14 @@ class ErTaskEnv(gym.Env):
         self.render_mode = render_mode
         module = __import__(self.task_module)
         self.task = module.PyErProblem()
-        if (self.task.ninputs, self.task.noutputs, self.task.nrobots) != (self.ninputs, self.noutputs, 1):
+        expected = (self.ninputs, self.noutputs, self.nrobots)
+        if (self.task.ninputs, self.task.noutputs, self.task.nrobots) != expected:
             raise RuntimeError(f"{self.task_module} reports {self.task.ninputs} inputs, "
                                f"{self.task.noutputs} outputs, {self.task.nrobots} robots; "
-                               f"{type(self).__name__} expects {self.ninputs}, {self.noutputs}, 1")
+                               f"{type(self).__name__} expects {', '.join(map(str, expected))}")
         # The task keeps pointers into these arrays: they live as long as the environment.
-        self._obs = np.zeros(self.ninputs, dtype=np.float32)
-        self._act = np.zeros(self.noutputs, dtype=np.float32)
+        self._obs = np.zeros(self.ninputs * self.nrobots, dtype=np.float32)
+        self._act = np.zeros(self.noutputs * self.nrobots, dtype=np.float32)
         self._done = np.zeros(1, dtype=np.int32)
         self._dobj = np.zeros(RENDER_DOUBLES, dtype=np.float64)
         self.task.copyObs(self._obs)
@@ -119,14 +122,26 @@ class ErTaskEnv(gym.Env):
             self._window.close()
             self._window = None
 
+    def _set_task_options(self, options):
+        """The task's [TASK] options (module.TASK_OPTIONS), given as keywords."""
+        known = __import__(self.task_module).TASK_OPTIONS
+        for name, value in options.items():
+            if name not in known:
+                raise TypeError(f"{type(self).__name__}: unknown option {name!r}; the options are "
+                                f"{', '.join(known)}")
+            setattr(self.task, name, value)
+
     # --- drawing ---------------------------------------------------------------------
     def _draw(self):
         if self._canvas is None:
             self._canvas = self._renderworld.Canvas()
         self.task.render()
-        name = self.spec.id if self.spec else type(self).__name__
-        return self._canvas.draw_scene(self._dobj, name, ob=self._obs, ac=self._act,
+        return self._canvas.draw_scene(self._dobj, self._caption(), ob=self._obs, ac=self._act,
                                        step=self._steps, fitness=self._return, world=self.task_module)
+
+    def _caption(self):
+        """The name on the frame's text line."""
+        return self.spec.id if self.spec else type(self).__name__
 
     def _show(self, frame):
         if self._window is None:
@@ -284,12 +299,7 @@ class ErDiscrimEnv(ErTaskEnv):
 
     def __init__(self, render_mode=None, **options):
         super().__init__(render_mode)
-        import ErDiscrim
-        for name, value in options.items():
-            if name not in ErDiscrim.TASK_OPTIONS:
-                raise TypeError(f"ErDiscrimEnv: unknown option {name!r}; the options are "
-                                f"{', '.join(ErDiscrim.TASK_OPTIONS)}")
-            setattr(self.task, name, value)
+        self._set_task_options(options)
         low, high = self.task.observation_bounds()
         self.observation_space = spaces.Box(np.float32(low), np.float32(high), shape=(8,), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
