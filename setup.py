@@ -4,7 +4,10 @@
 builds the core (evocore, every C++ source once) and the reference modules that re-export
 it, and the modules land where Python finds them from any folder (`import net`).
 """
+import glob
+import importlib.util
 import os
+import sys
 import sysconfig
 
 import numpy
@@ -44,6 +47,41 @@ EXTENSIONS = [
     cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx"),
     cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx"),
 ]
+
+
+
+def mujoco_wheel():
+    """(headers folder, libmujoco path) of the mujoco wheel in the build environment
+    (pyproject.toml's build requirements pin it to the version the mujoco extra
+    installs), or None where it is absent: then evomujoco is not built."""
+    spec = importlib.util.find_spec("mujoco")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    folder = list(spec.submodule_search_locations)[0]
+    libraries = sorted(glob.glob(os.path.join(folder, "libmujoco.so.*")) +
+                       glob.glob(os.path.join(folder, "libmujoco.*.dylib")))
+    include = os.path.join(folder, "include")
+    if not libraries or not os.path.isfile(os.path.join(include, "mujoco", "mujoco.h")):
+        return None
+    return include, libraries[0]
+
+
+MUJOCO = mujoco_wheel()
+if MUJOCO is not None:
+    # The twins of Gymnasium's MuJoCo locomotors. Linked against the wheel's libmujoco;
+    # at run time evorobotpy.mujoco_twin loads the installed one (same version) before
+    # importing the module, and the rpath finds it beside a non-editable install.
+    include, library = MUJOCO
+    rpath = "@loader_path/mujoco" if sys.platform == "darwin" else "$ORIGIN/mujoco"
+    EXTENSIONS.append(Extension(
+        "evomujoco", ["lib/mujoco/evomujoco.pyx", "lib/mujoco/locomotor.cpp",
+                      "lib/mujoco/locomotor_batch.cpp", "lib/evonet/evonet.cpp"],
+        language="c++", include_dirs=INCLUDES + ["lib/mujoco", include],
+        extra_compile_args=CXX_FLAGS, extra_link_args=LINK_FLAGS + [library, f"-Wl,-rpath,{rpath}"],
+        define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")]))
+else:
+    print("setup.py: no mujoco wheel in the build environment; evomujoco (the MuJoCo twins) "
+          "is not built", file=sys.stderr)
 
 setup(
     ext_modules=cythonize(EXTENSIONS, build_dir="build/cython",

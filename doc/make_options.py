@@ -38,7 +38,7 @@ def generate():
         lines += section_table(f"[{section}]", options) + [""]
     for task, options in config.task_options().items():
         lines += section_table(f"[TASK] of {task}", options) + [""]
-    lines += ["ErDpole and the Gymnasium environments take no [TASK] options.", ""]
+    lines += ["ErDpole and the other Gymnasium environments take no [TASK] options.", ""]
     return "\n".join(lines)
 
 

@@ -27,7 +27,7 @@ class QuadraticPolicy:
     def fitness(self, x):
         return -float(np.sum((x - self.target) ** 2))
 
-    def rollout(self, ntrials, seed, collect=True, watcher=None, report=None):
+    def rollout(self, ntrials, seed, collect=True, watcher=None, report=None, posteval=False):
         if not self.record:   # benchmarks: a rollout that costs nothing
             return 0.0, ntrials * self.steps_per_episode
         self.seeds.append((self.params.copy(), ntrials, seed))

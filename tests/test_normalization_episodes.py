@@ -45,7 +45,7 @@ class RecordingPolicy:
     def __getattr__(self, name):
         return getattr(self.policy, name)
 
-    def rollout(self, ntrials, seed, collect=Collect.SAMPLED, watcher=None, report=None):
+    def rollout(self, ntrials, seed, collect=Collect.SAMPLED, watcher=None, report=None, posteval=False):
         fitness, steps = self.policy.rollout(ntrials, seed, collect, watcher, report)
         stats = self.policy.collected_stats
         self.log.append((seed, Collect(collect), steps, None if stats is None else stats[2]))

@@ -21,6 +21,7 @@ import importlib
 import os
 
 from evorobotpy import config as configuration
+from evorobotpy import mujoco_tasks
 from evorobotpy.errors import UsageError, run_script
 
 VALUE_FLAGS = {"-f": "inifile", "-s": "seed", "-n": "replications", "-a": "algo", "-d": "outdir",
@@ -89,7 +90,7 @@ def main(argv: list) -> int:
     if not os.path.isdir(args.outdir):
         raise UsageError(f"the output folder {args.outdir} does not exist")
     print(f"Environment {config.adapt.environment} nreplications {args.replications} "
-          f"maxmsteps {config.adapt.maxmsteps:g}m")
+          f"maxmsteps {config.adapt.maxmsteps:g}m{mujoco_tasks.engine_note(config)}")
     if args.test:
         importlib.import_module(algorithms.test_mode(algo_name)).run(config, args)
         return 0

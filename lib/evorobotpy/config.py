@@ -11,6 +11,7 @@ import difflib
 import math
 import os
 
+from evorobotpy import mujoco_tasks
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 
@@ -113,16 +114,20 @@ def describe_options() -> str:
 
 
 def task_options() -> dict:
-    """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables,
-    for the Er tasks that have any."""
+    """{task: its [TASK] options as Option rows}: the Er tasks that have any (from the
+    compiled modules' tables), then the MuJoCo locomotors (evorobotpy.mujoco_tasks)."""
     import importlib
     rows = {task: task_option_rows(importlib.import_module(task)) for task in ER_TASKS}
+    rows.update({task: _option_rows(mujoco_tasks.option_table(task)) for task in mujoco_tasks.TASKS})
     return {task: options for task, options in rows.items() if options}
 
 
 def task_option_rows(module) -> list:
     """An Er task module's TASK_OPTIONS table (none for ErDpole) as Option rows."""
-    table = getattr(module, "TASK_OPTIONS", {})
+    return _option_rows(getattr(module, "TASK_OPTIONS", {}))
+
+
+def _option_rows(table: dict) -> list:
     return [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
 
 

@@ -42,6 +42,7 @@ class Job:
     params: np.ndarray = None      # explicit parameters, or
     pair: tuple = None             # (generation, pair index, sign) of the context's centroid
     collect: int = Collect.SAMPLED  # which episodes feed the normalisation statistics
+    posteval: bool = False         # a post-evaluation (a task may score those otherwise)
 
 
 @dataclasses.dataclass
@@ -96,8 +97,25 @@ def job_params(job: Job, context: Context, scratch: Scratch) -> np.ndarray:
 def run_job(policy, job: Job, context: Context, scratch: Scratch) -> Result:
     policy.set_params(job_params(job, context, scratch))
     start = time.perf_counter()
-    fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect)
+    fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect, posteval=job.posteval)
     return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
+
+
+def run_jobs(policy, jobs: list, context: Context, scratch: Scratch) -> list:
+    """The Results of `jobs`, in order: in one call where the policy plays many jobs at
+    once (its `run_jobs`, e.g. the MuJoCo twins), else one job after the other. Every
+    evaluator runs its jobs through here."""
+    many = getattr(policy, "run_jobs", None)
+    if many is None or not jobs:
+        return [run_job(policy, job, context, scratch) for job in jobs]
+    params = np.empty((len(jobs), policy.nparams))
+    for i, job in enumerate(jobs):
+        params[i] = job_params(job, context, scratch)
+    start = time.perf_counter()
+    figures = many(jobs, params)
+    seconds = time.perf_counter() - start
+    total = sum(steps for _, steps, _ in figures) or 1   # the time shared by steps
+    return [Result(fitness, steps, stats, seconds * steps / total) for fitness, steps, stats in figures]
 
 
 def pack_jobs(jobs: list) -> dict:
@@ -108,18 +126,21 @@ def pack_jobs(jobs: list) -> dict:
             "pair": np.array([pair[:2] for pair in pairs], dtype=np.int64).reshape(-1, 2),
             "sign": np.array([pair[2] for pair in pairs], dtype=np.float64),
             "collect": np.array([job.collect for job in jobs], dtype=np.int64),
+            "posteval": np.array([job.posteval for job in jobs], dtype=bool),
             "params": {i: job.params for i, job in enumerate(jobs) if job.params is not None}}
 
 
 def unpack_jobs(packed: dict) -> list:
     jobs = []
-    columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["collect"].tolist())
-    for i, (ntrials, seed, collect) in enumerate(columns):
+    columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["collect"].tolist(),
+                  packed["posteval"].tolist())
+    for i, (ntrials, seed, collect, posteval) in enumerate(columns):
         if i in packed["params"]:
-            jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect))
+            jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect, posteval=posteval))
         else:
             t, index = packed["pair"][i].tolist()
-            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i])), collect=collect))
+            jobs.append(Job(ntrials, seed, pair=(t, index, float(packed["sign"][i])), collect=collect,
+                            posteval=posteval))
     return jobs
 
 
@@ -190,8 +211,7 @@ class SerialEvaluator:
         self.policy.set_normalization_vector(context.normvector)
 
     def run(self, jobs: list) -> list:
-        scratch = Scratch(self.policy.nparams)
-        return [run_job(self.policy, job, self.context, scratch) for job in jobs]
+        return run_jobs(self.policy, jobs, self.context, Scratch(self.policy.nparams))
 
     def close(self) -> None:
         pass
@@ -270,8 +290,7 @@ def run_batches(policy, jobs, batches, context, scratch, next_batch, results) ->
             next_batch.value = k + 1
         if k >= len(batches):
             return stats
-        for i in batches[k]:
-            result = run_job(policy, jobs[i], context, scratch)
+        for i, result in zip(batches[k], run_jobs(policy, [jobs[i] for i in batches[k]], context, scratch)):
             results[i] = (result.fitness, result.steps, result.seconds)
             if result.norm_stats is not None:
                 stats[i] = result.norm_stats

@@ -138,13 +138,14 @@ class Policy:
 
     # --- evaluation ----------------------------------------------------------------
     def rollout(self, ntrials: int, seed: int, collect: Collect = Collect.SAMPLED, watcher=None,
-                report=None) -> tuple:
+                report=None, posteval: bool = False) -> tuple:
         """Mean return and total steps over `ntrials` episodes.
 
         `seed` seeds the environment, the network's noise and the choice of the episodes
         that feed the normalisation statistics (`collect` says which may). `watcher(trial,
         step, reward, total)` is called after every step (rendering) and `report(trial,
-        return, steps)` after every episode, when given.
+        return, steps)` after every episode, when given. `posteval` says the episodes
+        are a post-evaluation or a replay (a task may score those otherwise: MujocoPolicy).
         """
         self.seed_episodes(seed)
         share = EPISODE_SHARE[Collect(collect)] if self.normalize else 0.0

@@ -8,6 +8,7 @@ import difflib
 import importlib
 
 from evorobotpy import config as config_module
+from evorobotpy import mujoco_tasks
 from evorobotpy.envnames import ER_TASKS, resolve_gym_id
 from evorobotpy.errors import UsageError
 from evorobotpy.policy import BulletPolicy, ErPolicy, GymPolicy, GymPolicyDiscr
@@ -21,8 +22,12 @@ def make_policy(config, render_mode: str = None):   # -> a policy of evorobotpy.
     name = config.adapt.environment
     if name in ER_TASKS:
         return _make_er(config, name)
+    if mujoco_tasks.handles(name):   # the MuJoCo locomotors: their [TASK] options, their twins
+        from evorobotpy import mujoco_policy
+        return mujoco_policy.make_policy(config, name, render_mode)
     if config.task:
-        raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options")
+        raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options"
+                         f"{mujoco_tasks.hint_for_other(name)}")
     return _make_gym(config, name, render_mode)
 
 

@@ -9,7 +9,7 @@ others); without it a local Ray instance starts with one CPU per worker.
 import dataclasses
 
 from evorobotpy.errors import UsageError
-from evorobotpy.evaluation import Scratch, WorkerError, dispatch, run_job
+from evorobotpy.evaluation import Scratch, WorkerError, dispatch, run_jobs
 
 
 def _import_ray():
@@ -41,8 +41,8 @@ class RayEvaluator:
                 self.policy.set_normalization_vector(context.normvector)
 
             def run(self, batch):
-                return [(index, run_job(self.policy, job, self.context, self.scratch))
-                        for index, job in batch]
+                results = run_jobs(self.policy, [job for _, job in batch], self.context, self.scratch)
+                return [(index, result) for (index, _), result in zip(batch, results)]
 
         self.actors = [Worker.remote(config) for _ in range(workers)]
 

@@ -60,7 +60,7 @@ def test(policy, seed: int, genotype_path: str = None, watcher=None) -> float:
         print(f"Trial {trial} Fit {fitness:.2f} Steps {steps}", flush=True)
 
     fitness, steps = policy.rollout(ntrials, seed + seeding.POSTEVAL_OFFSET, collect=False,
-                                    watcher=watcher, report=report)
+                                    watcher=watcher, report=report, posteval=True)
     if ntrials > 1:
         print(f"Average Fit {fitness:.2f} Steps {steps / ntrials:.2f}")
     print(f"Postevaluation: Average Fitness {fitness:.2f} Total Steps {steps}")

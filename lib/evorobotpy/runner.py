@@ -127,7 +127,8 @@ class Runner:
 
     def post_evaluation_job(self, params: np.ndarray) -> Job:
         collect = Collect.ALL if self.config.adapt.normposteval else Collect.SAMPLED
-        return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params, collect=collect)
+        return Job(self.policy.nttrials, self.seed + seeding.POSTEVAL_OFFSET, params=params, collect=collect,
+                   posteval=True)
 
     def finish_pending(self, gfit: float = float("nan")) -> None:
         """The pending generation's report, now that its post-evaluated fitness is known."""

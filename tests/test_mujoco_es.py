@@ -1,0 +1,127 @@
+"""es.py on the MuJoCo locomotors: the compiled twin and Gymnasium's environment write the
+same files; the files do not depend on the twin's slots nor on the workers; a killed run
+resumes exactly; bad [TASK] input is one line and exit 2."""
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import BIN, run_es, write_ini
+
+pytest.importorskip("mujoco")
+
+HOPPER = """[ADAPT]
+environment = Hopper-v5
+maxmsteps = {budget}
+sampleSize = 10
+stepsize = 0.02
+noiseStdDev = 0.02
+saveeach = 1
+[POLICY]
+ntrials = 2
+nttrials = 3
+maxsteps = 1000
+nhiddens = {nhiddens}
+bias = 1
+out_type = 3
+winit = 2
+wrange = 0.1
+normalize = 1
+action_noise = {noise}
+[TASK]
+healthy_reward = 0
+posteval_reward = standard
+"""
+FILES = ("statS1.npy", "bestgS1.npy", "bestS1.npy", "centroidS1.npy")
+
+
+def hopper_run(folder, budget=0.01, extra="", args=(), nhiddens=0, noise=0):
+    os.makedirs(folder, exist_ok=True)
+    write_ini(folder, HOPPER.format(budget=budget, nhiddens=nhiddens, noise=noise) + extra)
+    result = run_es(["-f", "test.ini", "-s", "1", *args], folder)
+    assert result.returncode == 0, result.stderr
+    return result
+
+
+def same_files(a, b):
+    return all(open(os.path.join(a, n), "rb").read() == open(os.path.join(b, n), "rb").read() for n in FILES)
+
+
+def test_the_twin_and_gymnasium_write_the_same_files_and_say_which_ran(tmp_path):
+    twin = hopper_run(str(tmp_path / "twin"), args=("-w", "1"))
+    gymnasium = hopper_run(str(tmp_path / "gym"), extra="engine = gymnasium\n", args=("-w", "1"))
+    assert twin.stdout.splitlines()[0].endswith("engine twin (evomujoco)")
+    assert gymnasium.stdout.splitlines()[0].endswith("engine gymnasium")
+    assert same_files(str(tmp_path / "twin"), str(tmp_path / "gym"))
+
+
+def test_the_files_do_not_depend_on_the_slots_nor_on_the_workers(tmp_path):
+    """With a hidden layer and action noise (each job's noise stream is its own), every
+    episode gathering normalisation statistics with probability 0.01."""
+    reference = str(tmp_path / "k1w1")
+    hopper_run(reference, budget=0.02, extra="slots = 1\n", args=("-w", "1"), nhiddens=5, noise=1)
+    for slots, workers in ((3, 1), (8, 2)):
+        folder = str(tmp_path / f"k{slots}w{workers}")
+        hopper_run(folder, budget=0.02, extra=f"slots = {slots}\n", args=("-w", str(workers)), nhiddens=5, noise=1)
+        assert same_files(folder, reference), (slots, workers)
+
+
+def test_a_killed_run_resumes_to_the_same_files(tmp_path):
+    from test_training import wait_for_generation
+    straight, killed = str(tmp_path / "straight"), str(tmp_path / "killed")
+    hopper_run(straight, budget=0.08)
+    os.makedirs(killed)
+    write_ini(killed, HOPPER.format(budget=0.08, nhiddens=0, noise=0))
+    process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1"],
+                               cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    checkpoint = tmp_path / "killed" / "checkpointS1.npz"
+    wait_for_generation(checkpoint, 3)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert int(np.load(checkpoint)["steps"]) < 0.08e6, "the run ended before it could be killed"
+    resumed = run_es(["-f", "test.ini", "-s", "1"], killed)
+    assert resumed.returncode == 0 and "Resuming seed 1" in resumed.stdout, resumed.stderr
+    assert same_files(killed, straight)
+
+
+def assert_one_line(result, *words):
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("task, words", [
+    ("healthy_rewrd = 0", ["unknown option [TASK] healthy_rewrd for Hopper-v5", "did you mean healthy_reward?"]),
+    ("contact_cost_weight = 1", ["unknown option [TASK] contact_cost_weight for Hopper-v5"]),
+    ("engine = envpool", ["[TASK] engine = 'envpool'", "twin, gymnasium"]),
+    ("healthy_z_range = 0.7", ["[TASK] healthy_z_range", "two numbers"]),
+    ("ctrl_cost_weight = lots", ["[TASK] ctrl_cost_weight", "expected a number"]),
+    ("slots = 0", ["[TASK] slots must be >= 1"]),
+])
+def test_bad_task_options_are_one_line(workdir, task, words):
+    write_ini(workdir, HOPPER.format(budget=0.01, nhiddens=0, noise=0).replace("healthy_reward = 0", task))
+    assert_one_line(run_es(["-f", "test.ini"], workdir), *words)
+
+
+def test_a_mujoco_task_without_a_twin_says_which_have_one(workdir):
+    text = HOPPER.format(budget=0.01, nhiddens=0, noise=0).replace("Hopper-v5", "Swimmer-v5")
+    write_ini(workdir, text)
+    assert_one_line(run_es(["-f", "test.ini"], workdir), "Swimmer-v5 takes no [TASK] options",
+                    "no compiled twin", "Hopper-v5")
+
+
+def test_without_mujoco_installed_the_task_says_how_to_install_it(workdir, tmp_path):
+    """A `mujoco` that cannot be imported stands in for one that is not installed."""
+    fake = tmp_path / "fake" / "mujoco"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("raise ImportError('no mujoco here')\n")
+    write_ini(workdir, HOPPER.format(budget=0.01, nhiddens=0, noise=0))
+    env = dict(os.environ, PYTHONPATH=str(tmp_path / "fake"))
+    result = subprocess.run([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini"], cwd=workdir,
+                            capture_output=True, text=True, env=env, timeout=120)
+    assert_one_line(result, "Hopper-v5 needs MuJoCo", 'pip install -e ".[mujoco]"')
