@@ -125,3 +125,27 @@ def test_without_mujoco_installed_the_task_says_how_to_install_it(workdir, tmp_p
     result = subprocess.run([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini"], cwd=workdir,
                             capture_output=True, text=True, env=env, timeout=120)
     assert_one_line(result, "Hopper-v5 needs MuJoCo", 'pip install -e ".[mujoco]"')
+
+
+def test_the_hopper_learns_to_hop_on_the_twin(tmp_path):
+    """xmujoco/hopper.ini for 0.2 M steps: trained without the standing bonus, its best
+    robot scores on the standard v5 reward over twice the 146 of a robot that does
+    nothing (it stands until it tips over); 368.71 here."""
+    from conftest import ROOT, fit_value
+    text = open(os.path.join(ROOT, "xmujoco", "hopper.ini")).read().replace("maxmsteps = 20", "maxmsteps = 0.2")
+    write_ini(str(tmp_path), text)
+    result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert fit_value(str(tmp_path), 1, "bestgfit") > 300
+
+
+@pytest.mark.slow
+def test_a_ray_cluster_writes_the_same_files_as_one_process(tmp_path):
+    pytest.importorskip("ray", reason="the ray extra is not installed (pip install -e \".[ray]\")")
+    hopper_run(str(tmp_path / "serial"), args=("-w", "1"))
+    os.makedirs(tmp_path / "ray")
+    write_ini(str(tmp_path / "ray"), HOPPER.format(budget=0.01, nhiddens=0, noise=0).replace(
+        "[POLICY]", "backend = ray\n[POLICY]"))
+    result = run_es(["-f", "test.ini", "-s", "1", "-w", "2"], str(tmp_path / "ray"), timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert same_files(str(tmp_path / "serial"), str(tmp_path / "ray"))
