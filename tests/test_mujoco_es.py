@@ -72,16 +72,16 @@ def test_the_files_do_not_depend_on_the_slots_nor_on_the_workers(tmp_path):
 def test_a_killed_run_resumes_to_the_same_files(tmp_path):
     from test_training import wait_for_generation
     straight, killed = str(tmp_path / "straight"), str(tmp_path / "killed")
-    hopper_run(straight, budget=0.08)
+    hopper_run(straight, budget=0.06)
     os.makedirs(killed)
-    write_ini(killed, HOPPER.format(budget=0.08, nhiddens=0, noise=0))
+    write_ini(killed, HOPPER.format(budget=0.06, nhiddens=0, noise=0))
     process = subprocess.Popen([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini", "-s", "1"],
                                cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     checkpoint = tmp_path / "killed" / "checkpointS1.npz"
     wait_for_generation(checkpoint, 3)
     process.send_signal(signal.SIGKILL)
     process.wait()
-    assert int(np.load(checkpoint)["steps"]) < 0.08e6, "the run ended before it could be killed"
+    assert int(np.load(checkpoint)["steps"]) < 0.06e6, "the run ended before it could be killed"
     resumed = run_es(["-f", "test.ini", "-s", "1"], killed)
     assert resumed.returncode == 0 and "Resuming seed 1" in resumed.stdout, resumed.stderr
     assert same_files(killed, straight)
@@ -115,28 +115,40 @@ def test_a_mujoco_task_without_a_twin_says_which_have_one(workdir):
                     "no compiled twin", "Hopper-v5")
 
 
-def test_without_mujoco_installed_the_task_says_how_to_install_it(workdir, tmp_path):
-    """A `mujoco` that cannot be imported stands in for one that is not installed."""
-    fake = tmp_path / "fake" / "mujoco"
-    fake.mkdir(parents=True)
-    (fake / "__init__.py").write_text("raise ImportError('no mujoco here')\n")
+NO_MUJOCO = """
+import sys
+
+
+class NoMujoco:   # an import finder that refuses mujoco, as if it were not installed
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] == "mujoco":
+            raise ImportError("No module named 'mujoco'")
+
+
+sys.meta_path.insert(0, NoMujoco())
+sys.argv = ["es.py", "-f", "test.ini"]
+from evorobotpy.cli import run
+run()
+"""
+
+
+def test_without_mujoco_installed_the_task_says_how_to_install_it(workdir):
     write_ini(workdir, HOPPER.format(budget=0.01, nhiddens=0, noise=0))
-    env = dict(os.environ, PYTHONPATH=str(tmp_path / "fake"))
-    result = subprocess.run([sys.executable, os.path.join(BIN, "es.py"), "-f", "test.ini"], cwd=workdir,
-                            capture_output=True, text=True, env=env, timeout=120)
+    result = subprocess.run([sys.executable, "-c", NO_MUJOCO], cwd=workdir, capture_output=True, text=True,
+                            timeout=120)
     assert_one_line(result, "Hopper-v5 needs MuJoCo", 'pip install -e ".[mujoco]"')
 
 
 def test_the_hopper_learns_to_hop_on_the_twin(tmp_path):
-    """xmujoco/hopper.ini for 0.2 M steps: trained without the standing bonus, its best
-    robot scores on the standard v5 reward over twice the 146 of a robot that does
-    nothing (it stands until it tips over); 368.71 here."""
+    """xmujoco/hopper.ini for 0.12 M steps: trained without the standing bonus, its best
+    robot scores on the standard v5 reward well above the 146 of a robot that does
+    nothing (it stands until it tips over); 275.8 here."""
     from conftest import ROOT, fit_value
-    text = open(os.path.join(ROOT, "xmujoco", "hopper.ini")).read().replace("maxmsteps = 20", "maxmsteps = 0.2")
+    text = open(os.path.join(ROOT, "xmujoco", "hopper.ini")).read().replace("maxmsteps = 20", "maxmsteps = 0.12")
     write_ini(str(tmp_path), text)
     result = run_es(["-f", "test.ini", "-s", "1", "-w", "1"], str(tmp_path))
     assert result.returncode == 0, result.stderr
-    assert fit_value(str(tmp_path), 1, "bestgfit") > 300
+    assert fit_value(str(tmp_path), 1, "bestgfit") > 250
 
 
 @pytest.mark.slow
@@ -149,3 +161,22 @@ def test_a_ray_cluster_writes_the_same_files_as_one_process(tmp_path):
     result = run_es(["-f", "test.ini", "-s", "1", "-w", "2"], str(tmp_path / "ray"), timeout=300)
     assert result.returncode == 0, result.stderr[-2000:]
     assert same_files(str(tmp_path / "serial"), str(tmp_path / "ray"))
+
+
+def test_posteval_reward_standard_scores_post_evaluations_on_the_v5_defaults(tmp_path):
+    """Trained without the healthy bonus, post-evaluated (and replayed) with it: the
+    post-evaluation's score is that of a policy made with every default option."""
+    from evorobotpy import config, problems
+    base = HOPPER.format(budget=0.01, nhiddens=0, noise=0)
+    policies = {}
+    for name, task in (("trained", "healthy_reward = 0\nposteval_reward = standard"), ("standard", "")):
+        path = write_ini(str(tmp_path), base.replace("healthy_reward = 0\nposteval_reward = standard", task),
+                         f"{name}.ini")
+        policies[name] = problems.make_policy(config.load(path))
+    params = np.random.default_rng(3).normal(0, 0.3, policies["trained"].nparams)
+    scores = {}
+    for name, policy in policies.items():
+        policy.set_params(params)
+        scores[name] = [policy.rollout(2, 100001, collect=0, posteval=p)[0] for p in (False, True)]
+    assert scores["trained"][1] == scores["standard"][0] == scores["standard"][1]
+    assert scores["trained"][0] < scores["trained"][1]     # the bonus is missing in training

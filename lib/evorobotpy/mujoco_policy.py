@@ -120,9 +120,9 @@ class MujocoPolicy(GymPolicy):
         go to the twin in one call."""
         out, start = [], 0
         while start < len(jobs):
-            posteval = bool(getattr(jobs[start], "posteval", False))
+            posteval = jobs[start].posteval
             stop = start + 1
-            while stop < len(jobs) and bool(getattr(jobs[stop], "posteval", False)) == posteval:
+            while stop < len(jobs) and jobs[stop].posteval == posteval:
                 stop += 1
             group = [(job.ntrials, job.seed, job.collect) for job in jobs[start:stop]]
             with self.scored(posteval) as scoring:

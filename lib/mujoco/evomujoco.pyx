@@ -96,6 +96,13 @@ def library_version():
     return mj_version()
 
 
+cdef int _set_range(double* field, dict values, str name) except -1:
+    """(low, high) of option `name` into field[0], field[1]; (0, 0) for a robot without it."""
+    low, high = values.get(name, (0.0, 0.0))
+    field[0], field[1] = low, high
+    return 0
+
+
 cdef LocomotorOptions _options(dict values) except *:
     cdef LocomotorOptions o
     o.frame_skip = values["frame_skip"]
@@ -104,19 +111,11 @@ cdef LocomotorOptions _options(dict values) except *:
     o.contact_cost_weight = values.get("contact_cost_weight", 0.0)
     o.healthy_reward = values.get("healthy_reward", 0.0)
     o.terminate_when_unhealthy = values.get("terminate_when_unhealthy", False)
-    for name in ("healthy_state_range", "healthy_z_range", "healthy_angle_range",
-                 "contact_force_range", "contact_cost_range"):
-        low, high = values.get(name, (0.0, 0.0))
-        if name == "healthy_state_range":
-            o.healthy_state_range[0], o.healthy_state_range[1] = low, high
-        elif name == "healthy_z_range":
-            o.healthy_z_range[0], o.healthy_z_range[1] = low, high
-        elif name == "healthy_angle_range":
-            o.healthy_angle_range[0], o.healthy_angle_range[1] = low, high
-        elif name == "contact_force_range":
-            o.contact_force_range[0], o.contact_force_range[1] = low, high
-        else:
-            o.contact_cost_range[0], o.contact_cost_range[1] = low, high
+    _set_range(&o.healthy_state_range[0], values, "healthy_state_range")
+    _set_range(&o.healthy_z_range[0], values, "healthy_z_range")
+    _set_range(&o.healthy_angle_range[0], values, "healthy_angle_range")
+    _set_range(&o.contact_force_range[0], values, "contact_force_range")
+    _set_range(&o.contact_cost_range[0], values, "contact_cost_range")
     o.exclude_current_positions = values["exclude_current_positions_from_observation"]
     o.include_cinert = values.get("include_cinert_in_observation", True)
     o.include_cvel = values.get("include_cvel_in_observation", True)
