@@ -34,6 +34,11 @@ SHELL_LANGUAGES = {"sh", "bash", "console", "shell"}
 INSTALL_TOOLS = {"pip", "pip3", "make", "git", "source", ".", "apt-get", "apt", "sudo", "brew",
                  "xcode-select", "xvfb-run", "export", "venv/bin/pip", "venv/bin/python"}
 HARMLESS = {"ls", "cat"}
+# the installed commands (pyproject.toml's [project.scripts]) and the script of bin/ each is
+INSTALLED_COMMANDS = {"evorobotpy": "es.py", "evorobotpy-plotstat": "plotstat.py",
+                      "evorobotpy-plotave": "plotave.py", "evorobotpy-rl": "rl.py",
+                      "evorobotpy-plotrl": "plotrl.py", "evorobotpy-testnet": "testnet.py"}
+VENV_BIN = os.path.dirname(sys.executable)
 LINKED_FOLDERS = ("bin", "exercises", "pybullet", "lib", "balance-bot")
 
 # tiny budgets: applied to every .ini of the temporary copy, whatever the guide runs
@@ -205,10 +210,12 @@ def run_block(commands, tmp, where):
             elif tool == "mkdir":
                 for folder in (w for w in words[1:] if not w.startswith("-")):
                     os.makedirs(os.path.join(cwd, folder), exist_ok=True)
-            elif tool == "python3" and words[1:2] != ["-m"]:
-                args = tiny_arguments(words[1:])
-                result = subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True,
-                                        text=True, timeout=120)
+            elif (tool == "python3" and words[1:2] != ["-m"]) or tool in INSTALLED_COMMANDS:
+                if tool == "python3":
+                    argv = [sys.executable, *tiny_arguments(words[1:])]
+                else:
+                    argv = [os.path.join(VENV_BIN, tool), *tiny_arguments([INSTALLED_COMMANDS[tool], *words[1:]])[1:]]
+                result = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
                 shown = f"{where}: {' '.join(words)} (in {os.path.relpath(cwd, tmp)})\n"
                 assert result.returncode == 0, shown + result.stdout[-2000:] + result.stderr[-2000:]
                 assert "Traceback" not in result.stderr, shown + result.stderr[-2000:]
@@ -244,6 +251,8 @@ def test_the_guide_has_runnable_commands():
                for command in commands for words in command if words[0] == "python3"}
     assert {"es.py", "plotstat.py", "plotave.py", "testnet.py", "ex1_spaces.py", "ex2a_numpy_policy.py",
             "ex2b_steady_state.py", "ex4_compare_rewards.py"} <= scripts
+    commands = {words[0] for _, _, _, commands in runnable for command in commands for words in command}
+    assert {"evorobotpy-plotstat", "evorobotpy-testnet"} <= commands
 
 
 def test_block_parser():
@@ -266,7 +275,13 @@ API_DOC = os.path.join(DOC, "api.md")
 
 def api_examples():
     """{example name: [(file name or None, code)]} of the blocks marked <!-- example NAME [FILE] -->."""
-    examples, lines = {}, Path(API_DOC).read_text().splitlines()
+    return marked_examples(API_DOC)
+
+
+def marked_examples(path):
+    """{example name: [(file name or None, code)]} of the blocks of `path` marked
+    <!-- example NAME [FILE] -->."""
+    examples, lines = {}, Path(path).read_text().splitlines()
     for i, line in enumerate(lines):
         marker = re.match(r"<!-- example (\w+)(?: (\S+))? -->", line.strip())
         if marker:
@@ -329,3 +344,26 @@ def test_api_example_mujoco_evolves_hopper(tmp_path):
     result = run_es(["-f", name, "-s", "1"], str(tmp_path))
     assert result.returncode == 0, result.stderr
     assert "Environment Hopper-v5" in result.stdout and (tmp_path / "statS1.npy").exists()
+
+
+# --- (e) doc/environments.md: the examples of ErPredprey's environments -------------------
+
+ENVIRONMENTS_DOC = os.path.join(DOC, "environments.md")
+
+
+def test_environments_doc_has_the_predprey_examples():
+    assert set(marked_examples(ENVIRONMENTS_DOC)) == {"predprey_gym", "predprey_parallel"}
+
+
+def test_environments_example_gymnasium_predprey_runs_from_the_checkout():
+    (code,) = [c for _, c in marked_examples(ENVIRONMENTS_DOC)["predprey_gym"]]
+    out = run_python(code, ROOT)
+    score, how = re.fullmatch(r"the prey scored ([\d.]+) \((caught|never caught)\)\n", out).groups()
+    assert 0 < float(score) <= 1 and (how == "never caught") == (float(score) == 1.0)
+
+
+def test_environments_example_pettingzoo_predprey_runs(tmp_path):
+    pytest.importorskip("pettingzoo", reason="the pettingzoo extra is not installed")
+    (code,) = [c for _, c in marked_examples(ENVIRONMENTS_DOC)["predprey_parallel"]]
+    returns = eval(run_python(code, str(tmp_path)))
+    assert set(returns) == {"predator_0", "prey_0"} and sum(returns.values()) == pytest.approx(1.0)

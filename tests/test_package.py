@@ -31,9 +31,14 @@ def test_nothing_edits_the_import_path():
 
 
 def package_imports(path):
-    """The evorobotpy modules that the module at `path` imports, wherever the import is."""
+    """The evorobotpy modules that the module at `path` imports, wherever the import is
+    (but under `if TYPE_CHECKING:`, which only the type checker reads)."""
+    tree = ast.parse(Path(path).read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and ast.unparse(node.test) == "TYPE_CHECKING":
+            node.body = []
     found = set()
-    for node in ast.walk(ast.parse(Path(path).read_text())):
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.startswith("evorobotpy.")}
         elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("evorobotpy"):
@@ -66,8 +71,6 @@ def test_the_package_has_no_import_cycles():
 
 def test_scripts_in_bin_are_thin():
     for path in tracked_files("bin/*.py") or []:
-        if path.endswith("testnet.py"):     # the network demo: a script over `net` itself
-            continue
         code = [line for line in Path(path).read_text().splitlines() if line.strip() and not line.startswith("#")]
         assert len(code) <= 8, f"{path} has {len(code)} lines"
         assert "from evorobotpy." in "".join(code)
@@ -119,15 +122,18 @@ def test_python_m_evorobotpy_is_es_py(workdir):
     strip = [line for line in script.stdout.splitlines() if not line.startswith("Simulation time")]
     assert strip == [line for line in module.stdout.splitlines() if not line.startswith("Simulation time")]
     assert Path(os.path.join(workdir, "statS2.npy")).read_bytes() == stat
+    script = os.path.join(ROOT, "bin", "es.py")
     helps = [subprocess.run(command, cwd=workdir, capture_output=True, text=True).stdout for command in
-             ([sys.executable, os.path.join(ROOT, "bin", "es.py")], [sys.executable, "-m", "evorobotpy"])]
-    assert helps[0] == helps[1] and "-f FILE" in helps[0]
+             ([sys.executable, script], [sys.executable, "-m", "evorobotpy"])]
+    # the same help, each naming the command as it was typed
+    assert f"python3 {script} -f acrobot.ini -s 11" in helps[0] and "-f FILE" in helps[0]
+    assert "    python -m evorobotpy -f acrobot.ini -s 11" in helps[1]
+    assert helps[0].replace(f"python3 {script}", "CMD").split() == \
+        helps[1].replace("python -m evorobotpy", "CMD").split()
     bad = subprocess.run([sys.executable, "-m", "evorobotpy", "-f", "missing.ini"], cwd=workdir,
                          capture_output=True, text=True)
-    assert bad.returncode == 2 and bad.stderr == "es.py: error: the .ini file missing.ini does not exist\n"
-
-
-NOT_ANNOTATED = {"renderworld.py"}   # the drawing code: not part of the API doc/api.md lists
+    assert bad.returncode == 2
+    assert bad.stderr == "python -m evorobotpy: error: the .ini file missing.ini does not exist\n"
 
 
 def unannotated(path):
@@ -156,5 +162,5 @@ def test_every_public_function_is_annotated():
     """Every public function and method says what it takes and returns (closures inside
     functions, callbacks, are not API)."""
     missing = {name: unannotated(os.path.join(PACKAGE, name)) for name in sorted(os.listdir(PACKAGE))
-               if name.endswith(".py") and name not in NOT_ANNOTATED}
+               if name.endswith(".py")}
     assert {name: functions for name, functions in missing.items() if functions} == {}

@@ -1,8 +1,9 @@
-"""Gymnasium environments around the C++ Er tasks (modules ErDpole and ErDiscrim).
+"""Gymnasium environments around the C++ Er tasks (modules ErDpole and ErDiscrim; ErPredprey
+in ergym.predprey).
 
 Each environment owns one task object (`PyErProblem`) and the NumPy buffers the task
-reads and writes: a float32 observation, a float32 action and an int32 done flag,
-registered once in the constructor. `step` copies the action into its buffer, lets the
+reads and writes: a float32 observation, a float32 action and an int32 done flag (every
+robot's, one after the other), registered once in the constructor. `step` copies the action into its buffer, lets the
 C++ task advance, and returns a copy of the observation buffer, so what the caller
 keeps is never overwritten by the next step.
 
@@ -13,10 +14,11 @@ random in a task (start states, sensor noise) comes from that generator, so the 
 seed and actions give the same episode.
 
 Rendering uses the toolkit's drawing code (evorobotpy.renderworld, loaded by
-`ergym._renderworld`): "rgb_array" returns the frame of renderWorld's Canvas (the
-task's drawing records scaled to fill the frame, with the infrared rays, a scale bar,
-labelled bars for the observation, in red, and the last action, in blue, and the step
-and return); "human" shows the same frames in a pyglet window, paced at
+`ergym._renderworld`): "rgb_array" returns the frame of renderworld's Canvas (the
+task's world scaled to fill the frame below the bars, its robot and objects named, the
+infrared rays drawn to what they meet, a scale bar, rows of bars with a zero line and a
++-1 scale for the observation, in red, and the last action, in blue, and the step and
+return); "human" shows the same frames in a pyglet window, paced at
 `metadata["render_fps"]`.
 """
 import time
@@ -26,6 +28,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ergym._renderworld import load_renderworld
+from evorobotpy.envnames import ER_TASKS
 
 RENDER_DOUBLES = 1000   # room for 100 drawing records, more than either task writes
 
@@ -35,23 +38,25 @@ class ErTaskEnv(gym.Env):
     `task_module` and the spaces, and may add accessors for the task's state."""
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
-    task_module = None       # name of the compiled task module
-    ninputs = noutputs = 0
+    task_module = None       # name of the compiled task (evorobotpy.envnames.ER_TASKS)
+    ninputs = noutputs = 0   # per robot
+    nrobots = 1
 
     def __init__(self, render_mode=None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"{type(self).__name__}: render_mode must be None or one of "
                              f"{self.metadata['render_modes']}, got {render_mode!r}")
         self.render_mode = render_mode
-        module = __import__(self.task_module)
+        module = ER_TASKS[self.task_module].load()   # the compiled task, from the toolkit's registry
         self.task = module.PyErProblem()
-        if (self.task.ninputs, self.task.noutputs, self.task.nrobots) != (self.ninputs, self.noutputs, 1):
+        expected = (self.ninputs, self.noutputs, self.nrobots)
+        if (self.task.ninputs, self.task.noutputs, self.task.nrobots) != expected:
             raise RuntimeError(f"{self.task_module} reports {self.task.ninputs} inputs, "
                                f"{self.task.noutputs} outputs, {self.task.nrobots} robots; "
-                               f"{type(self).__name__} expects {self.ninputs}, {self.noutputs}, 1")
+                               f"{type(self).__name__} expects {', '.join(map(str, expected))}")
         # The task keeps pointers into these arrays: they live as long as the environment.
-        self._obs = np.zeros(self.ninputs, dtype=np.float32)
-        self._act = np.zeros(self.noutputs, dtype=np.float32)
+        self._obs = np.zeros(self.ninputs * self.nrobots, dtype=np.float32)
+        self._act = np.zeros(self.noutputs * self.nrobots, dtype=np.float32)
         self._done = np.zeros(1, dtype=np.int32)
         self._dobj = np.zeros(RENDER_DOUBLES, dtype=np.float64)
         self.task.copyObs(self._obs)
@@ -118,14 +123,26 @@ class ErTaskEnv(gym.Env):
             self._window.close()
             self._window = None
 
+    def _set_task_options(self, options):
+        """The task's [TASK] options (module.TASK_OPTIONS), given as keywords."""
+        known = ER_TASKS[self.task_module].load().TASK_OPTIONS
+        for name, value in options.items():
+            if name not in known:
+                raise TypeError(f"{type(self).__name__}: unknown option {name!r}; the options are "
+                                f"{', '.join(known)}")
+            setattr(self.task, name, value)
+
     # --- drawing ---------------------------------------------------------------------
     def _draw(self):
         if self._canvas is None:
             self._canvas = self._renderworld.Canvas()
         self.task.render()
-        name = self.spec.id if self.spec else type(self).__name__
-        return self._canvas.draw_scene(self._dobj, name, ob=self._obs, ac=self._act,
-                                       step=self._steps, fitness=self._return)
+        return self._canvas.draw_scene(self._dobj, self._caption(), ob=self._obs, ac=self._act,
+                                       step=self._steps, fitness=self._return, world=self.task_module)
+
+    def _caption(self):
+        """The name on the frame's text line."""
+        return self.spec.id if self.spec else type(self).__name__
 
     def _show(self, frame):
         if self._window is None:
@@ -283,12 +300,7 @@ class ErDiscrimEnv(ErTaskEnv):
 
     def __init__(self, render_mode=None, **options):
         super().__init__(render_mode)
-        import ErDiscrim
-        for name, value in options.items():
-            if name not in ErDiscrim.TASK_OPTIONS:
-                raise TypeError(f"ErDiscrimEnv: unknown option {name!r}; the options are "
-                                f"{', '.join(ErDiscrim.TASK_OPTIONS)}")
-            setattr(self.task, name, value)
+        self._set_task_options(options)
         low, high = self.task.observation_bounds()
         self.observation_space = spaces.Box(np.float32(low), np.float32(high), shape=(8,), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)

@@ -174,7 +174,7 @@ def render_matches(arena: Arena, args: Arguments, predators: np.ndarray, prey: n
                    pred_ids: np.ndarray, prey_ids: np.ndarray) -> np.ndarray:
     from evorobotpy import renderworld
     recorder = replay.make_recorder(args.video) if args.video else None
-    renderer = renderworld.Renderer(window=display.available(), recorder=recorder)
+    renderer = renderworld.Renderer(window=display.available(), recorder=recorder, world="ErPredprey")
     policy, results = arena.policy, np.empty((len(predators), len(prey)))
     try:
         for a, predator in enumerate(predators):

@@ -17,6 +17,7 @@ from collections.abc import Mapping, Sequence
 from types import ModuleType
 from typing import Any
 
+from evorobotpy import mujoco_tasks
 from evorobotpy.envnames import ER_TASKS
 from evorobotpy.errors import UsageError
 from evorobotpy.options import Option
@@ -102,15 +103,19 @@ def describe_options(algorithms: Mapping[str, Sequence[Option]] | None = None) -
 
 
 def task_options() -> dict[str, list[Option]]:
-    """{Er task: its [TASK] options as Option rows}, from the compiled modules' tables,
-    for the Er tasks that have any."""
+    """{task: its [TASK] options as Option rows}: the Er tasks that have any (from the
+    compiled modules' tables), then the MuJoCo locomotors (evorobotpy.mujoco_tasks)."""
     rows = {name: task_option_rows(task.load()) for name, task in ER_TASKS.items()}
+    rows.update({task: _option_rows(mujoco_tasks.option_table(task)) for task in mujoco_tasks.TASKS})
     return {name: options for name, options in rows.items() if options}
 
 
 def task_option_rows(module: ModuleType) -> list[Option]:
     """An Er task module's TASK_OPTIONS table (none for ErDpole) as Option rows."""
-    table = getattr(module, "TASK_OPTIONS", {})
+    return _option_rows(getattr(module, "TASK_OPTIONS", {}))
+
+
+def _option_rows(table: dict) -> list[Option]:
     return [Option(name, kind, default, meaning) for name, (kind, default, meaning) in table.items()]
 
 

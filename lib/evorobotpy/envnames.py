@@ -47,7 +47,7 @@ class ErTask:
 ER_TASKS = {task.name: task for task in (
     ErTask("ErDiscrim", 1, _erdiscrim, "ErDiscrim-v0"),
     ErTask("ErDpole", 1, _erdpole, "ErDpole-v0"),
-    ErTask("ErPredprey", 2, _erpredprey, None),
+    ErTask("ErPredprey", 2, _erpredprey, "ErPredprey-v0"),
 )}
 
 

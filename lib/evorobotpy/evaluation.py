@@ -52,6 +52,7 @@ class Job:
     params: np.ndarray | None = None   # explicit parameters, or
     member: int | None = None          # the candidate's number in the context's family
     collect: int = Collect.SAMPLED     # which episodes feed the normalisation statistics
+    posteval: bool = False             # a post-evaluation (a task may score those otherwise)
 
 
 @dataclasses.dataclass
@@ -77,9 +78,17 @@ class Rollouts(Protocol):
 
     def set_params(self, x: np.ndarray) -> None: ...
 
-    def rollout(self, ntrials: int, seed: int, collect: int = ...) -> tuple[float, int]: ...
+    def rollout(self, ntrials: int, seed: int, *, collect: int = ..., posteval: bool = ...) -> tuple[float, int]: ...
 
     def set_normalization_vector(self, vector: np.ndarray | None) -> None: ...
+
+
+class ManyJobs(Rollouts, Protocol):
+    """A policy that also plays many jobs' episodes in one call (evorobotpy.mujoco_policy):
+    run_jobs(jobs, params) gives [(fitness, steps, normalisation statistics or None)] in
+    job order, row i of `params` holding job i's parameters."""
+
+    def run_jobs(self, jobs: Sequence[Job], params: np.ndarray) -> list[tuple[float, int, tuple | None]]: ...
 
 
 class Evaluator(Protocol):
@@ -115,14 +124,26 @@ def job_params(job: Job, context: Context, scratch: Scratch) -> np.ndarray:
 def run_job(policy: Rollouts, job: Job, context: Context, scratch: Scratch) -> Result:
     policy.set_params(job_params(job, context, scratch))
     start = time.perf_counter()
-    fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect)
+    fitness, steps = policy.rollout(job.ntrials, job.seed, collect=job.collect, posteval=job.posteval)
     return Result(fitness, steps, policy.collected_stats, time.perf_counter() - start)
 
 
 def run_jobs(policy: Rollouts, jobs: Sequence[Job], context: Context, scratch: Scratch) -> list[Result]:
-    """The results of `jobs`, in order: how every evaluator, and every worker, runs a list
-    of jobs with its policy."""
-    return [run_job(policy, job, context, scratch) for job in jobs]
+    """The results of `jobs`, in order: how every evaluator, and every worker (a batch at a
+    time), runs a list of jobs with its policy. A policy that plays many jobs at once
+    (its optional `run_jobs(jobs, params)`, e.g. the MuJoCo twins: see ManyJobs) gets
+    them all in one call; any other plays one job after the other."""
+    many = getattr(policy, "run_jobs", None)
+    if many is None or not jobs:
+        return [run_job(policy, job, context, scratch) for job in jobs]
+    params = np.empty((len(jobs), policy.nparams))
+    for i, job in enumerate(jobs):
+        params[i] = job_params(job, context, scratch)
+    start = time.perf_counter()
+    figures = many(jobs, params)
+    seconds = time.perf_counter() - start
+    total = sum(steps for _, steps, _ in figures) or 1   # the time shared by steps
+    return [Result(fitness, steps, stats, seconds * steps / total) for fitness, steps, stats in figures]
 
 
 def pack_jobs(jobs: Sequence[Job]) -> dict:
@@ -131,18 +152,19 @@ def pack_jobs(jobs: Sequence[Job]) -> dict:
             "seed": np.array([job.seed for job in jobs], dtype=np.int64),
             "member": np.array([-1 if job.member is None else job.member for job in jobs], dtype=np.int64),
             "collect": np.array([job.collect for job in jobs], dtype=np.int64),
+            "posteval": np.array([job.posteval for job in jobs], dtype=bool),
             "params": {i: job.params for i, job in enumerate(jobs) if job.params is not None}}
 
 
 def unpack_jobs(packed: dict) -> list[Job]:
     jobs = []
     columns = zip(packed["ntrials"].tolist(), packed["seed"].tolist(), packed["member"].tolist(),
-                  packed["collect"].tolist(), strict=True)
-    for i, (ntrials, seed, member, collect) in enumerate(columns):
+                  packed["collect"].tolist(), packed["posteval"].tolist(), strict=True)
+    for i, (ntrials, seed, member, collect, posteval) in enumerate(columns):
         if i in packed["params"]:
-            jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect))
+            jobs.append(Job(ntrials, seed, params=packed["params"][i], collect=collect, posteval=posteval))
         else:
-            jobs.append(Job(ntrials, seed, member=member, collect=collect))
+            jobs.append(Job(ntrials, seed, member=member, collect=collect, posteval=posteval))
     return jobs
 
 

@@ -11,7 +11,7 @@ import difflib
 from types import ModuleType
 from typing import Any
 
-from evorobotpy import config as config_module
+from evorobotpy import config as config_module, mujoco_tasks
 from evorobotpy.config import Config
 from evorobotpy.envnames import ER_TASKS, PYBULLET_PACKAGES, ErTask, resolve_gym_id
 from evorobotpy.errors import UsageError
@@ -23,8 +23,12 @@ def make_policy(config: Config, render_mode: str | None = None) -> Policy:
     name = config.adapt.environment
     if name in ER_TASKS:
         return _make_er(config, ER_TASKS[name])
+    if mujoco_tasks.handles(name):   # the MuJoCo locomotors: their [TASK] options, their twins
+        from evorobotpy import mujoco_policy
+        return mujoco_policy.make_policy(config, name, render_mode)
     if config.task:
-        raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options")
+        raise UsageError(f"{config.path}: [TASK] {next(iter(config.task))}: {name} takes no [TASK] options"
+                         f"{mujoco_tasks.hint_for_other(name)}")
     return _make_gym(config, name, render_mode)
 
 

@@ -78,7 +78,7 @@ def test(policy: Policy, seed: int, genotype_path: str | None = None, watcher: W
         print(f"Trial {trial} Fit {fitness:.2f} Steps {steps}", flush=True)
 
     fitness, steps = policy.rollout(ntrials, seed + seeding.POSTEVAL_OFFSET, collect=False,
-                                    watcher=watcher, report=report)
+                                    watcher=watcher, report=report, posteval=True)
     if ntrials > 1:
         print(f"Average Fit {fitness:.2f} Steps {steps / ntrials:.2f}")
     print(f"Postevaluation: Average Fitness {fitness:.2f} Total Steps {steps}")
@@ -107,7 +107,8 @@ def run(config: Config, args: Arguments) -> None:
         def watcher(trial, step, reward, total):
             recorder.append(policy.env.render())
     elif drawn_by_us:     # Er worlds and -T bars: renderWorld draws, in a window and/or a file
-        renderer = closing = renderworld.Renderer(window=display.available(), recorder=recorder)
+        renderer = closing = renderworld.Renderer(window=display.available(), recorder=recorder,
+                                                  world=config.adapt.environment)
 
         def watcher(trial, step, reward, total):
             objs = None
