@@ -85,6 +85,41 @@ def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, row
             assert abs(shown - steps) <= tolerance * 1.0001, (level, cell, steps)
 
 
+AT_COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --at ([\d.,]+) ([\w/.]+\.npy)` prints these")
+AT_HEADER = "| M steps | post-evaluated best | mean | centre |"
+
+
+def at_tables() -> list:
+    """The tables introduced by "`python3 ../bin/plotstat.py --at BUDGETS FILE` prints these"."""
+    tables = []
+    for readme in sorted(glob.glob(os.path.join(ROOT, "x*", "README.md"))):
+        lines = Path(readme).read_text().splitlines()
+        for i, line in enumerate(lines):
+            match = AT_COMMAND.search(line)
+            if match:
+                folder = os.path.relpath(os.path.dirname(readme), ROOT)
+                tables.append(pytest.param(readme, match.group(1), match.group(2), table_after(lines, i, AT_HEADER),
+                                           id=f"{folder}/{match.group(2)}"))
+    return tables
+
+
+def test_every_mujoco_robot_has_its_curve_checked():
+    checked = {p.values[2].split("/")[0] for p in at_tables() if "xmujoco" in p.values[0]}
+    stat_files = glob.glob(os.path.join(ROOT, "xmujoco", "*", "statS1.npy"))
+    shipped = {os.path.basename(os.path.dirname(p)) for p in stat_files}
+    assert shipped and checked == shipped
+
+
+@pytest.mark.parametrize("readme, budgets, stat_file, rows", at_tables())
+def test_at_rows_are_what_plotstat_prints(readme, budgets, stat_file, rows):
+    stats = load_stats(os.path.join(os.path.dirname(readme), stat_file))
+    budgets = [float(b) for b in budgets.split(",")]
+    assert [float(row[0]) for row in rows] == budgets, "one row per budget of the command, in order"
+    for row, i in zip(rows, rows_at(stats, [b * 1e6 for b in budgets]), strict=True):
+        assert i is not None, (stat_file, row[0], "the run has no row there")
+        assert row[1:] == [f"{v:.1f}" for v in (stats[i, 2], stats[i, 3], stats[i, 4])], (stat_file, row)
+
+
 HUMANOID = os.path.join(ROOT, "xhumanoid")
 HUMANOID_STATS = {1: "statS1.npy", 2: "unpaired/statS2.npy", 3: "unpaired/statS3.npy", 4: "unpaired/statS4.npy",
                   5: "unpaired/statS5.npy", "linear 1": "linear/statS1.npy"}

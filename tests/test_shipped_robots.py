@@ -35,6 +35,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xhumanoid", "humanoid.ini", 1, None),
     *[("xhumanoid/unpaired", "../humanoid-unpaired.ini", seed, None) for seed in (2, 3, 4, 5)],   # (xhumanoid/README)
     ("xhumanoid/linear", "../humanoid-linear.ini", 1, None),   # no hidden layer (xhumanoid/README)
+    *[(f"xmujoco/{robot}", f"../{robot}.ini", 1, None) for robot in ("hopper", "halfcheetah")],
 ]
 
 
@@ -84,9 +85,17 @@ ORIGINAL_LEVEL = {
 }
 
 
-@pytest.mark.parametrize("folder", sorted(ORIGINAL_LEVEL))
-def test_best_shipped_robot_reaches_the_originals_level_over_20_episodes(folder, tmp_path):
-    ini, level, seed = ORIGINAL_LEVEL[folder]
+# The MuJoCo robots' level: the reward thresholds of Mania, Guy and Recht (2018), Table 1,
+# on Gymnasium's standard v5 reward (xmujoco/README).
+LITERATURE_LEVEL = {
+    "xmujoco/hopper": ("../hopper.ini", 3120, 1),
+    "xmujoco/halfcheetah": ("../halfcheetah.ini", 3430, 1),
+}
+
+
+@pytest.mark.parametrize("folder", sorted(ORIGINAL_LEVEL) + sorted(LITERATURE_LEVEL))
+def test_best_shipped_robot_reaches_its_level_over_20_episodes(folder, tmp_path):
+    ini, level, seed = {**ORIGINAL_LEVEL, **LITERATURE_LEVEL}[folder]
     if seed is None:
         pytest.skip(f"{folder}: no shipped robot at the original's level ({level}) yet")
     text = Path(os.path.join(ROOT, folder, ini)).read_text()
