@@ -10,7 +10,10 @@
 #include "sincos.h"
 
 // Forced inlining lets the compiler keep the RK4 stages in registers instead of passing
-// them through memory: the step takes about 40% less time.
+// them through memory: the step takes about 40% less time. Every function that takes or
+// returns a v4d is forced inline too, so none is called across the AVX2 build's boundary
+// (an out-of-line copy would be built for the default target, which passes a v4d
+// differently; tests/test_isa_calls.py builds with inlining off to catch one).
 #if defined(__GNUC__)
 #define DPOLE_INLINE __attribute__((always_inline)) inline
 #else
@@ -47,8 +50,8 @@ constexpr PoleTerms kPole[2] = {
 };
 
 // A value of type T (double, or v4d: four episodes in lock-step) with v on every lane.
-template <class T> inline T splat(double v) { return v; }
-template <> inline v4d splat<v4d>(double v) { return v4d{v, v, v, v}; }
+template <class T> DPOLE_INLINE T splat(double v) { return v; }
+template <> DPOLE_INLINE v4d splat<v4d>(double v) { return v4d{v, v, v, v}; }
 
 template <class T> using StateOf = std::array<T, M::state_size>;
 
@@ -148,12 +151,12 @@ public:
     explicit DpoleLanes(int n) : groups_((n + 3) / 4), x_(static_cast<size_t>(groups_) * 24, 0.0) {}
     int groups() const { return groups_; }
     double& at(int e, int j) { return x_[(static_cast<size_t>(e / 4) * 6 + j) * 4 + e % 4]; }
-    StateOf<v4d> load(int g) const {
+    DPOLE_INLINE StateOf<v4d> load(int g) const {
         StateOf<v4d> s;
         for (int j = 0; j < 6; ++j) std::memcpy(&s[j], &x_[(static_cast<size_t>(g) * 6 + j) * 4], sizeof(v4d));
         return s;
     }
-    void store_lane(int g, int k, const StateOf<v4d>& s) {
+    DPOLE_INLINE void store_lane(int g, int k, const StateOf<v4d>& s) {
         for (int j = 0; j < 6; ++j) x_[(static_cast<size_t>(g) * 6 + j) * 4 + k] = s[j][k];
     }
     State state(int e) {

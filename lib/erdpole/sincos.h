@@ -6,8 +6,17 @@
 namespace evo {
 
 typedef double v4d __attribute__((vector_size(32)));
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"  // v4d crosses no call that is not inlined
+
+// Every function here that takes a v4d is forced inline: an out-of-line copy would be
+// built for the default target, and an AVX2 caller passes a v4d in a register where such
+// a copy reads it from the stack (tests/test_isa_calls.py builds with inlining turned off
+// to catch one). GCC's -Wpsabi warning and note name the first such definition of a file
+// even when it is forced inline, so they are expected in a GCC build and prove nothing
+// either way: the test does.
+#if defined(__GNUC__)
+#define SINCOS_INLINE __attribute__((always_inline)) inline
+#else
+#define SINCOS_INLINE inline
 #endif
 
 // Running episodes keep |angle| <= 0.63 rad (a little more inside RK4 stages), where
@@ -15,7 +24,7 @@ typedef double v4d __attribute__((vector_size(32)));
 // accurate to 2 ulp and take about half the time of the libm calls. T is double or v4d:
 // one expression for both, so a lane gives the bits of the scalar call.
 template <class T>
-inline void sinCosPoly(T x, T& s, T& c) {
+SINCOS_INLINE void sinCosPoly(T x, T& s, T& c) {
     constexpr double s0 = -1.0 / 6, s1 = 1.0 / 120, s2 = -1.0 / 5040, s3 = 1.0 / 362880,
                      s4 = -1.0 / 39916800, s5 = 1.0 / 6227020800.0, s6 = -1.0 / 1307674368000.0,
                      s7 = 1.0 / 355687428096000.0;
@@ -31,7 +40,7 @@ inline void sinCosPoly(T x, T& s, T& c) {
 }
 
 // Larger angles (poles that already fell) use the library.
-inline void sinCos(double x, double& s, double& c) {
+SINCOS_INLINE void sinCos(double x, double& s, double& c) {
     if (!(std::fabs(x) <= 1.0)) {
         s = std::sin(x);
         c = std::cos(x);
@@ -42,7 +51,7 @@ inline void sinCos(double x, double& s, double& c) {
 
 typedef long long v4l __attribute__((vector_size(32)));
 
-inline void sinCos(v4d x, v4d& s, v4d& c) {
+SINCOS_INLINE void sinCos(v4d x, v4d& s, v4d& c) {
     sinCosPoly(x, s, c);
     const v4l inside = (x <= 1.0) & (x >= -1.0);  // false for NaN, as !(|x| <= 1) is true
     if ((inside[0] & inside[1] & inside[2] & inside[3]) != 0) return;  // the usual case

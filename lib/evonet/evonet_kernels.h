@@ -12,7 +12,6 @@
 
 #if defined(__GNUC__)
 #define EVO_INLINE __attribute__((always_inline)) inline
-#pragma GCC diagnostic ignored "-Wpsabi"  // v4d never crosses a call: everything is inlined
 #else
 #define EVO_INLINE inline
 #endif
