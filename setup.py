@@ -33,8 +33,9 @@ def cpp_module(name, pyx, sources=()):
 
 # Every C++ source is compiled once, into the core: one copy of each class in the process.
 CORE = ["lib/evonet/evonet.cpp", "lib/erdpole/dpole.cpp"] + [
-    "lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.cpp", "sensors.cpp",
-                                   "erdiscrim.cpp", "erpredprey.cpp")]
+    "lib/robot-env/" + f for f in ("world.cpp", "robot.cpp", "ir_model.cpp", "ir_tables.cpp",
+                                   "ir_tables_data.cpp", "sensors.cpp", "erdiscrim.cpp",
+                                   "erpredprey.cpp")]
 
 EXTENSIONS = [
     cpp_module("evocore", "lib/core/evocore.pyx", CORE),

@@ -10,6 +10,9 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 EXERCISES = os.path.join(ROOT, "exercises")
+# Measured data beside the checkout (../shared/data, each folder with its README); tests
+# that read it skip, saying why, when it is absent.
+SHARED_DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
 
 
 def run_script(script, args, cwd, timeout=600):

@@ -128,7 +128,10 @@ def test_noise_level_is_an_option_and_keeps_the_start_states():
         env.ir_noise = -0.1
     with pytest.raises(ValueError, match="ir_rows"):
         env.ir_rows = "both"
-    assert sorted(ErDiscrim.TASK_OPTIONS) == ["clip_actions", "clip_observations", "ir_noise", "ir_rows"]
+    with pytest.raises(ValueError, match="infrared"):
+        env.infrared = "sampled"
+    assert sorted(ErDiscrim.TASK_OPTIONS) == ["clip_actions", "clip_observations", "infrared", "ir_noise",
+                                              "ir_rows"]
     for name, (kind, default, _) in ErDiscrim.TASK_OPTIONS.items():
         assert getattr(env, name) == default and isinstance(default, kind)
 
@@ -210,11 +213,11 @@ def test_render_records():
     env.reset()
     env.render()
     rec = dobj[:160].reshape(16, 10)
-    assert list(rec[:, 0]) == [2, 2, 2, 2, 3, 1] + [5] * 8 + [6, 0]   # shapes, rays, scale
+    assert list(rec[:, 0]) == [3, 2, 2, 2, 2, 1] + [5] * 8 + [6, 0]   # shapes, rays, scale
     assert list(rec[14, 1:3]) == [1, 0]                               # 1 px per mm
-    assert list(rec[0, 1:5]) == [0, 0, 400, 0]           # bottom wall, 1 px per mm
+    assert list(rec[1, 1:5]) == [0, 0, 400, 0]           # bottom wall, 1 px per mm
     cx, cy, cr = env.cylinder()
-    assert list(rec[4, 1:4]) == [cx, cy, cr]
+    assert list(rec[0, 1:4]) == [cx, cy, cr]
     x, y, th = env.pose()
     assert rec[5, 1:4] == pytest.approx([x, y, 27.5])
     assert rec[5, 8:10] == pytest.approx([x + 27.5 * math.cos(th), y + 27.5 * math.sin(th)])

@@ -162,7 +162,7 @@ def test_render_records_at_0_12_px_per_mm():
     rec = dobj[:240].reshape(24, 10)
     assert list(rec[:, 0]) == [2, 2, 2, 2, 1, 1] + [5] * 16 + [6, 0]  # shapes, rays, scale
     assert list(rec[22, 1:3]) == pytest.approx([0.12, 0])
-    assert list(rec[1, 1:5]) == pytest.approx([360, 0, 360, 360])
+    assert list(rec[2, 1:5]) == pytest.approx([360, 0, 360, 360])   # right wall
     assert list(rec[4, 1:8]) == pytest.approx([120, 180, 10.2, 0, 1, 0, 0])   # predator red
     assert list(rec[5, 1:8]) == pytest.approx([240, 180, 10.2, 0, 0, 1, 0])   # prey green
 

@@ -1,4 +1,6 @@
-"""Geometric infrared model: zero beyond range, monotonic approach, the right sensor."""
+"""Geometric infrared model (`[TASK] infrared = model`): zero beyond range, monotonic
+approach, the right sensor. The measured tables, the default, are tested in
+test_robotenv_ir_tables.py."""
 import math
 
 import numpy as np
@@ -16,7 +18,7 @@ def test_nothing_in_range_reads_zero():
     w.add_arena(400.0, 400.0)
     w.add_cylinder(300.0, 300.0, 12.5, small=True)
     w.add_robot("khepera", 150.0, 180.0, 0.7)  # >= 120 mm from the walls and cylinder
-    assert np.all(w.infrared(0) == 0.0)
+    assert np.all(w.infrared(0) == 0.0) and np.all(w.infrared(0, sensing="model") == 0.0)
     for model in ("khepera", "epuck", "marxbot"):
         for cls in ("wall", "cylinder", "scylinder"):
             for bearing in np.linspace(0, 2 * math.pi, 37):
@@ -44,7 +46,7 @@ def approach(model, what, sensor_bearing, rows="original"):
         else:  # another robot
             d = r + gap + 85.0
             w.add_robot("marxbot", 1000.0 + d * c, 1000.0 + d * s, 0.0)
-        readings.append(w.infrared(0, rows))
+        readings.append(w.infrared(0, rows, "model"))
     return np.array(readings)
 
 
@@ -112,7 +114,7 @@ def test_robot_sensor_index_in_a_world_with_heading():
     w = RobotWorld()
     w.add_robot("marxbot", 500.0, 500.0, math.pi / 2)
     w.add_cylinder(500.0 + 85 + 10 + 12.5, 500.0, 12.5, small=True)
-    a = w.infrared(0)
+    a = w.infrared(0, sensing="model")
     assert set(np.argsort(a)[-2:]) == {1, 2}
     assert a[1] == pytest.approx(a[2], rel=1e-2)
     assert np.all(a[[0, 3, 4, 5, 6, 7]] < a[1])
@@ -122,7 +124,7 @@ def test_objects_sum_and_each_sensor_is_capped_at_one():
     w = RobotWorld()
     w.add_arena(400.0, 400.0)
     w.add_robot("khepera", 28.5, 28.5, math.radians(225))  # tucked into a corner
-    a = w.infrared(0)
+    a = w.infrared(0, sensing="model")
     assert np.all(a <= 1.0) and a.max() == 1.0
     one = ir_reading("khepera", "wall", 1.0, math.radians(-90 - 225 + 360))
     assert np.all(a >= np.minimum(one, 1.0) - 1e-12)

@@ -1,7 +1,8 @@
 """The infrared model against the tables measured on real robots (when they are present).
 
-The tables are not part of the project: they live next to it, in
-../shared/data/ir-samples. This test only checks the fitted model's error against them.
+The tables measured on real robots are compiled into the simulator (ir_tables_data.cpp);
+their source files live next to the project, in ../shared/data/ir-samples. This test
+checks the fitted model's error against those files.
 """
 import math
 import os
@@ -11,10 +12,9 @@ import pytest
 
 from ErDiscrim import ir_reading
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CANDIDATES = [os.path.join(os.path.dirname(REPO), "shared", "data", "ir-samples"),
-              "/work/shared/data/ir-samples"]
-DATA = next((d for d in CANDIDATES if os.path.isdir(d)), None)
+from conftest import SHARED_DATA
+
+DATA = os.path.join(SHARED_DATA, "ir-samples") if os.path.isdir(os.path.join(SHARED_DATA, "ir-samples")) else None
 
 # RMS errors documented in doc/infrared.md (rounded up in the last digit), per table and
 # per kind of object read from it: (robot, source, table, object radius).

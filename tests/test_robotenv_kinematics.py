@@ -96,7 +96,7 @@ def test_models_and_custom_max_speed():
 
 def test_wall_hit_undoes_the_move_and_reports_the_wall():
     w = RobotWorld()
-    w.add_arena(400.0, 400.0)  # walls 0..3: bottom, right, top, left
+    w.add_arena(400.0, 400.0)  # walls 0..3: bottom, left, right, top (the reference's order)
     w.add_robot("khepera", 100.0, 30.0, -math.pi / 2)
     assert w.move(0, 1.0, 1.0) == -1  # would end at y = 15.6 < radius
     assert w.pose(0) == pytest.approx((100.0, 30.0, 1.5 * math.pi))
@@ -104,7 +104,7 @@ def test_wall_hit_undoes_the_move_and_reports_the_wall():
     assert w.move(0, 1.0, 1.0) == 0  # ends 0.1 mm short of the wall
     assert w.pose(0)[1] == pytest.approx(27.6)
     w.set_pose(0, 380.0, 200.0, 0.0)
-    assert w.move(0, 1.0, 1.0) == -2  # right wall
+    assert w.move(0, 1.0, 1.0) == -3  # right wall
 
 
 def test_closest_point_past_a_segment_end_is_the_end_point():

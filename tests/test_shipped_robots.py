@@ -23,7 +23,10 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     *[("xpendulum", "pendulum.ini", seed, None) for seed in range(1, 11)],
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
-    *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
+    # evolved when the sensors read the fitted model, on which they replay their S<seed>.fit
+    # (infrared = model); they replay at these on the measured tables (xdiscrim/README)
+    *[("xdiscrim", "ErDiscrim.ini", seed, replay) for seed, replay in zip(range(1, 11), (
+        390.25, 423.35, 166.25, 258.20, 441.90, 172.25, 392.95, 429.10, 155.55, 305.50))],
     ("xhopper", "hopper.ini", 1, None),
     ("xhalfcheetah", "halfcheetah.ini", 1, None),
     ("xant", "ant.ini", 2, None),

@@ -14,6 +14,7 @@ import numpy as np
 cimport numpy as cnp
 from libc.math cimport cos, sin
 from libc.stdint cimport int32_t, uint64_t
+from libc.string cimport memcpy
 from libcpp cimport bool as cbool
 from libcpp.vector cimport vector
 

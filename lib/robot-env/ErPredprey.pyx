@@ -9,6 +9,7 @@ TASK_OPTIONS lists the [TASK] options (name: type, default, meaning).
 The classes live in the compiled core (evocore); this module is their reference name.
 """
 from evocore import ErPredpreyProblem as PyErProblem, PREDPREY_OPTIONS as TASK_OPTIONS
-from evocore import IR_ROWS, RobotWorld, ir_reading, ir_response
+from evocore import IR_ROWS, IR_SENSING, RobotWorld, ir_reading, ir_response, ir_table
 
-__all__ = ["PyErProblem", "TASK_OPTIONS", "IR_ROWS", "RobotWorld", "ir_reading", "ir_response"]
+__all__ = ["PyErProblem", "TASK_OPTIONS", "IR_ROWS", "IR_SENSING", "RobotWorld", "ir_reading", "ir_response",
+           "ir_table"]

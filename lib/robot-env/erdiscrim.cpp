@@ -58,7 +58,7 @@ void ErDiscrimModel::observe(ErDiscrimState& s, float* obs) const {
     typedef double v4d __attribute__((vector_size(32)));
     typedef float v4f __attribute__((vector_size(16)));
     double noisy[8], noise[8];
-    infrared(scene(s), s.robots, 0, noisy, options.ir_rows);
+    infrared(scene(s), s.robots, 0, noisy, options.infrared, options.ir_rows);
     s.rng.gaussians(noise, 8);
     for (int k = 0; k < 8; ++k) noisy[k] += options.ir_noise * noise[k];
     const v4d zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
@@ -82,7 +82,7 @@ bool ErDiscrimModel::render(const ErDiscrimState& s, double* dobj, int capacity_
     RecordWriter w(dobj, capacity_doubles);
     draw_scene(w, scene(s), kPixelsPerMm);
     draw_robot(w, s.robots[0], kPixelsPerMm);
-    draw_explanation(w, scene(s), s.robots, options.ir_rows, kPixelsPerMm);
+    draw_explanation(w, scene(s), s.robots, options, kPixelsPerMm);
     return w.finish();
 }
 

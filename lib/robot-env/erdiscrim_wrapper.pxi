@@ -27,6 +27,7 @@ cdef extern from "erdiscrim.h" namespace "evo":
         int render_records_needed()
         cbool render(double*, int)
         void observe()
+        void restart()
 
 cdef extern from "erdiscrim.h":
     int kDiscrimInputs "evo::ErDiscrim::kInputs"
@@ -132,13 +133,25 @@ cdef class ErDiscrimProblem(_RobotTaskBase):
         cdef Object* o = &self.task.state().cylinder
         return (o.x, o.y, o.radius)
 
-    def set_pose(self, double x, double y, double theta):
-        """Place the robot by hand (for tests) and rewrite the observation."""
+    def set_state(self, pose=None, cylinder=None):
+        """Start the episode from a chosen state instead of the drawn one: after reset(),
+        place the robot at pose = (x, y, theta) (mm, rad) and the cylinder's centre at
+        cylinder = (x, y), either or both; the observation is rewritten (its noise drawn
+        as a step draws it) and done cleared. The episode goes on with step()."""
         self._require_buffers()
-        self.task.state().robots[0].place(x, y, theta)
-        self.task.observe()
+        cdef Object* o = &self.task.state().cylinder
+        if cylinder is not None:
+            cx, cy = (float(v) for v in cylinder)
+            o.x, o.y = cx, cy
+        if pose is not None:
+            x, y, theta = (float(v) for v in pose)
+            self.task.state().robots[0].place(x, y, theta)
+        self.task.restart()
+
+    def set_pose(self, double x, double y, double theta):
+        """Place the robot by hand and rewrite the observation (set_state(pose=...))."""
+        self.set_state(pose=(x, y, theta))
 
     def set_cylinder(self, double x, double y):
-        """Move the cylinder by hand (for tests)."""
-        cdef Object* o = &self.task.state().cylinder
-        o.x, o.y = x, y
+        """Move the cylinder by hand and rewrite the observation (set_state(cylinder=...))."""
+        self.set_state(cylinder=(x, y))

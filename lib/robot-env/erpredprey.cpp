@@ -56,7 +56,7 @@ void ErPredpreyModel::observe_robot(const ErPredpreyState& s, int i, float* out)
     const Robot& me = s.robots[i];
     const Robot& other = s.robots[1 - i];
     double ir[8];
-    infrared(arena, s.robots, i, ir, options.ir_rows);
+    infrared(arena, s.robots, i, ir, options.infrared, options.ir_rows);
     for (int k = 0; k < 8; ++k) out[k] = static_cast<float>(ir[k]);
     camera_sectors(me, other, out + 8);
     out[16] = static_cast<float>(blob_size(me, other));
@@ -71,7 +71,7 @@ bool ErPredpreyModel::render(const ErPredpreyState& s, double* dobj, int capacit
     RecordWriter w(dobj, capacity_doubles);
     draw_scene(w, arena, kPixelsPerMm);
     for (const Robot& r : s.robots) draw_robot(w, r, kPixelsPerMm);
-    draw_explanation(w, arena, s.robots, options.ir_rows, kPixelsPerMm);
+    draw_explanation(w, arena, s.robots, options, kPixelsPerMm);
     return w.finish();
 }
 

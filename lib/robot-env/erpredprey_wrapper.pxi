@@ -21,6 +21,7 @@ cdef extern from "erpredprey.h" namespace "evo":
         int render_records_needed()
         cbool render(double*, int)
         void observe()
+        void restart()
 
 cdef extern from "erpredprey.h":
     int kPredpreyInputs "evo::ErPredprey::kInputs"
@@ -128,10 +129,20 @@ cdef class ErPredpreyProblem(_RobotTaskBase):
         cdef Robot* r = &self.task.state().robots[i]
         return (r.x, r.y, r.theta)
 
+    def set_state(self, predator=None, prey=None):
+        """Start the episode from a chosen state instead of the fixed one: after reset(),
+        place the predator (robot 0) and the prey (robot 1) at (x, y, theta) (mm, rad),
+        either or both; the observations are rewritten and done cleared. The episode goes
+        on with step() (its time keeps counting from reset)."""
+        self._require_buffers()
+        for i, pose in enumerate((predator, prey)):
+            if pose is not None:
+                x, y, theta = (float(v) for v in pose)
+                self.task.state().robots[i].place(x, y, theta)
+        self.task.restart()
+
     def set_pose(self, int i, double x, double y, double theta):
-        """Place robot i by hand (for tests) and rewrite the observation."""
+        """Place robot i by hand and rewrite the observations (set_state)."""
         if i not in (0, 1):
             raise IndexError(f"robot index must be 0 or 1, got {i}")
-        self._require_buffers()
-        self.task.state().robots[i].place(x, y, theta)
-        self.task.observe()
+        self.set_state(**{("predator", "prey")[i]: (x, y, theta)})

@@ -142,8 +142,8 @@ void add_seen(const Robot& me, const IrRobotConstants& c, IrClass cls, double ob
 }
 }  // namespace
 
-void infrared(const Scene& scene, const std::vector<Robot>& robots, int index, double out[8],
-              IrRows rows) {
+void infrared_from_model(const Scene& scene, const std::vector<Robot>& robots, int index,
+                         double out[8], IrRows rows) {
     const Robot& me = robots[index];
     const IrRobotConstants& c = ir_constants(me.model);
     for (int s = 0; s < 8; ++s) out[s] = 0.0;

@@ -1,5 +1,7 @@
-// Geometric infrared proximity model (8 sensors), calibrated on real robots' measured
-// responses; equations and fitted constants are in doc/infrared.md and ir_constants.h.
+// Geometric infrared proximity model (8 sensors), fitted to the tables measured on real
+// robots: the [TASK] option `infrared = model` (the tasks read the tables themselves by
+// default, infrared.h); equations and fitted constants are in doc/infrared.md and
+// ir_constants.h.
 #pragma once
 #include <vector>
 
@@ -38,9 +40,9 @@ void add_ir_response(const IrRobotConstants& c, double body_radius, IrClass cls,
 // from the body, under the reading `rows`; +infinity when that reading senses nothing.
 double ir_table_gap(const IrRobotConstants& c, IrSource source, double gap, IrRows rows);
 
-// Activations of robot `index`'s sensors: every wall, cylinder of the scene and other robot (seen as
-// a large cylinder) summed, each sensor capped at 1.
-void infrared(const Scene& scene, const std::vector<Robot>& robots, int index, double out[8],
-              IrRows rows = IrRows::Original);
+// Activations of robot `index`'s sensors by the model: every wall, cylinder of the scene
+// and other robot (seen as a large cylinder) summed, each sensor capped at 1.
+void infrared_from_model(const Scene& scene, const std::vector<Robot>& robots, int index,
+                         double out[8], IrRows rows = IrRows::Original);
 
 }  // namespace evo

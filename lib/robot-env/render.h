@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ir_model.h"
+#include "task_options.h"
 #include "records.h"
 #include "robot.h"
 #include "scene.h"
@@ -52,12 +53,12 @@ inline int explanation_records(int nrobots) { return 8 * nrobots + 1; }
 // infrared rays with its noise-free activations (drawing must not draw from the
 // episode's random stream), then the scale.
 inline void draw_explanation(RecordWriter& w, const Scene& scene, const std::vector<Robot>& robots,
-                             IrRows rows, double scale) {
+                             const RobotTaskOptions& options, double scale) {
     const int n = static_cast<int>(robots.size());
     if (!w.has_room(explanation_records(n))) return;
     for (int i = 0; i < n; ++i) {
         double ir[8];
-        infrared(scene, robots, i, ir, rows);
+        infrared(scene, robots, i, ir, options.infrared, options.ir_rows);
         draw_ir_rays(w, robots[i], ir, scale);
     }
     w.scale(scale, false);

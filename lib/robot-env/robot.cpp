@@ -61,9 +61,9 @@ double wrap_angle_pi(double a) {
 }
 
 WheelSteps wheel_steps(const Robot& r, double a0, double a1) {
-    const double scale = r.vmax * kControlStep;
-    if (r.motor_mode == 0) return {a0 * scale, a1 * scale};
-    const double s = (a0 + 1.0) / 2.0 * scale;
+    // in the reference's order of operations: command * vmax * dt
+    if (r.motor_mode == 0) return {a0 * r.vmax * kControlStep, a1 * r.vmax * kControlStep};
+    const double s = (a0 + 1.0) / 2.0 * r.vmax * kControlStep;
     const double d = (a1 + 1.0) / 2.0;
     if (d < 0.5) return {s * (1.0 - 4.0 * (0.5 - d)), s};
     return {s, s * (1.0 - 4.0 * (d - 0.5))};

@@ -30,6 +30,12 @@ public:
     }
     bool done() const { return state_.done; }
     void observe() { model_.observe(state_, buf_.obs); }
+    // After the state was set by hand: the observation of that state, done cleared.
+    void restart() {
+        state_.done = false;
+        observe();
+        *buf_.done = 0;
+    }
     int render_records_needed() const { return model_.render_records_needed(); }
     bool render(double* dobj, int capacity_doubles) const {
         return model_.render(state_, dobj, capacity_doubles);

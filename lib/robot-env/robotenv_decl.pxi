@@ -46,7 +46,22 @@ cdef extern from "ir_model.h" namespace "evo":
     const IrRobotConstants& ir_constants(Model)
     void add_ir_response(const IrRobotConstants&, double, IrClass, double, double, double, double, double*)
     double ir_table_gap(const IrRobotConstants&, IrSource, double, IrRows)
-    void infrared(const World&, const vector[Robot]&, int, double*, IrRows)  # a Scene in C++
+
+cdef extern from "ir_tables.h" namespace "evo":
+    cdef cppclass IrTable:
+        int nsensors, nangles, ndist
+        double initdist, interval
+        const float* values
+    cdef cppclass IrTables:
+        const IrTable* wall
+        const IrTable* cylinder
+        const IrTable* small_cylinder
+    const IrTables* ir_tables(Model)
+
+cdef extern from "infrared.h" namespace "evo":
+    cdef enum class IrSensing(int):
+        Tables, Model
+    void infrared(const World&, const vector[Robot]&, int, double*, IrSensing, IrRows)  # a Scene in C++
 
 cdef extern from "sensors.h" namespace "evo":
     void ground_gradient(const World&, const Robot&, float*)
@@ -60,6 +75,7 @@ _IR_CLASSES = {"wall": 0, "cylinder": 1, "scylinder": 2}
 _IR_SOURCES = {"wall": (0, IrSource.Wall), "cylinder": (1, IrSource.Cylinder),
                "scylinder": (2, IrSource.Cylinder), "robot": (1, IrSource.Robot)}
 IR_ROWS = ("original", "header")
+IR_SENSING = ("tables", "model")
 
 
 cdef IrRows _ir_rows(name) except *:
@@ -74,8 +90,21 @@ def _ir_rows_name(IrRows rows):
     return "header" if rows == IrRows.Header else "original"
 
 
+cdef IrSensing _ir_sensing(name) except *:
+    if name == "tables":
+        return IrSensing.Tables
+    if name == "model":
+        return IrSensing.Model
+    raise ValueError(f"infrared must be one of {IR_SENSING}, got {name!r}")
+
+
+def _ir_sensing_name(IrSensing sensing):
+    return "model" if sensing == IrSensing.Model else "tables"
+
+
 cdef extern from "task_options.h" namespace "evo":
     cdef cppclass RobotTaskOptions:
+        IrSensing infrared
         IrRows ir_rows
         cbool clip_actions
 
@@ -83,7 +112,10 @@ cdef extern from "task_options.h" namespace "evo":
 # The [TASK] options of every robot task (name: type, default, meaning); the defaults
 # reproduce the reference toolkit's tasks.
 ROBOT_TASK_OPTIONS = {
-    "ir_rows": (str, "original", "how the infrared tables are read: original (as the reference "
+    "infrared": (str, "tables", "what the infrared sensors read: tables (the tables measured on real "
+                                "robots, as the reference toolkit reads them) or model (the geometric "
+                                "model fitted to them; doc/infrared.md)"),
+    "ir_rows": (str, "original", "which table row each object is read from: original (as the reference "
                                  "toolkit reads them) or header (every object at its true gap; doc/infrared.md)"),
     "clip_actions": (bool, False, "clip the wheel commands to [-1, 1]"),
 }
@@ -95,6 +127,14 @@ cdef class _RobotTaskBase(_ErProblemBase):
 
     cdef RobotTaskOptions* _options(self) noexcept:
         return NULL
+
+    @property
+    def infrared(self):
+        return _ir_sensing_name(self._options().infrared)
+
+    @infrared.setter
+    def infrared(self, value):
+        self._options().infrared = _ir_sensing(value)
 
     @property
     def ir_rows(self):
@@ -157,6 +197,25 @@ def ir_reading(model, source, double gap, double bearing, obj_radius=None, rows=
     return out
 
 
+def ir_table(model, kind):
+    """The measured table the simulator reads for a `model` robot ("khepera", "marxbot")
+    facing a "wall", "cylinder" or "scylinder": (values, initdist, interval), values a
+    float32 array [distance row, bearing bin, sensor] (a copy)."""
+    cdef Model m = _model(model)
+    cdef const IrTables* tables = ir_tables(m)
+    if tables == NULL:
+        raise ValueError(f"the {model} has no measured tables (it reads the fitted model)")
+    if kind not in _IR_CLASSES:
+        raise ValueError(f"unknown object class {kind!r}; expected one of {sorted(_IR_CLASSES)}")
+    cdef const IrTable* t = tables.wall if kind == "wall" else (
+        tables.cylinder if kind == "cylinder" else tables.small_cylinder)
+    values = np.empty((t.ndist, t.nangles, t.nsensors), np.float32)
+    cdef float[:, :, ::1] v = values
+    cdef int n = t.ndist * t.nangles * t.nsensors
+    memcpy(&v[0, 0, 0], t.values, n * sizeof(float))
+    return values, t.initdist, t.interval
+
+
 cdef class RobotWorld:
     """A free-form world of walls, cylinders and robots, to drive the simulator directly."""
     cdef World world
@@ -205,11 +264,12 @@ cdef class RobotWorld:
     def collision(self, int i):
         return collision(self.world, self.robots, self._index(i))
 
-    def infrared(self, int i, rows="original"):
-        """Robot i's 8 capped activations, the tables read as `rows` says."""
+    def infrared(self, int i, rows="original", sensing="tables"):
+        """Robot i's 8 capped activations: from the measured tables or the fitted model
+        (`sensing`), each object read from the row `rows` says."""
         out = np.zeros(8)
         cdef double[::1] o = out
-        infrared(self.world, self.robots, self._index(i), &o[0], _ir_rows(rows))
+        infrared(self.world, self.robots, self._index(i), &o[0], _ir_sensing(sensing), _ir_rows(rows))
         return out
 
     def ground(self, int i):

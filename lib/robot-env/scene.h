@@ -1,7 +1,9 @@
-// What the sensors and the collision test see in one episode: the arena's fixed objects
-// (a World, read-only and shared by every episode of a task) followed by the objects the
-// episode placed (its own, e.g. ErDiscrim's cylinder). Object i of the scene is the
-// arena's i-th, then the placed ones in order; collision codes use this numbering.
+// What the sensors and the collision test see in one episode: the objects the episode
+// placed (its own, e.g. ErDiscrim's cylinder) followed by the arena's fixed objects (a
+// World, read-only and shared by every episode of a task). That is the reference's order
+// (its tasks list their cylinder before the walls), which its infrared sums, taken in
+// single precision, and its collision codes depend on: object i of the scene is the i-th
+// placed object, then the arena's in order.
 #pragma once
 #include "world.h"
 
@@ -20,9 +22,9 @@ struct Scene {
     // f(index, object) for every object, in scene order
     template <class F>
     void for_each(F&& f) const {
+        for (int j = 0; j < nplaced; ++j) f(j, placed[j]);
         const int nfixed = static_cast<int>(arena->objects.size());
-        for (int i = 0; i < nfixed; ++i) f(i, arena->objects[i]);
-        for (int j = 0; j < nplaced; ++j) f(nfixed + j, placed[j]);
+        for (int i = 0; i < nfixed; ++i) f(nplaced + i, arena->objects[i]);
     }
 };
 

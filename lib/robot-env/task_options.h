@@ -1,13 +1,14 @@
 // What an experiment may change in every robot task ([TASK] options); the defaults are
 // the reference toolkit's task.
 #pragma once
-#include "ir_model.h"
+#include "infrared.h"
 
 namespace evo {
 
 struct RobotTaskOptions {
-    IrRows ir_rows = IrRows::Original;  // how the infrared tables are read
-    bool clip_actions = false;          // clip the wheel commands to [low, high]
+    IrSensing infrared = IrSensing::Tables;  // the measured tables, or the fitted model
+    IrRows ir_rows = IrRows::Original;       // which table row each kind of object is read from
+    bool clip_actions = false;               // clip the wheel commands to [low, high]
 };
 
 }  // namespace evo

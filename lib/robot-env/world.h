@@ -23,7 +23,7 @@ struct World {
     int add_wall(double x, double y, double x2, double y2);
     int add_cylinder(double x, double y, double radius, bool small);
     int add_light(double x, double y, double radius);
-    // four walls enclosing [0, width] x [0, height]
+    // four walls enclosing [0, width] x [0, height]: bottom, left, right, top
     void add_arena(double width, double height);
 };
 
