@@ -22,11 +22,19 @@ namespace {
 // lookup lands in the same row and bin to the last bit: for instance a cylinder's distance
 // is |robot - centre| - (R + r - initdist), not (|robot - centre| - R - r) + initdist.
 
+// atan2(y, x), with the values it returns on the axes written out: the nearest point of an
+// axis-aligned wall lies straight along one of them, and the call is most of a lookup.
+inline double exact_atan2(double y, double x) {
+    if (x == 0.0 && y != 0.0) return y > 0.0 ? kPi / 2.0 : -kPi / 2.0;
+    if (y == 0.0 && x != 0.0) return x > 0.0 ? y : std::copysign(kPi, y);  // +-0, +-pi
+    return std::atan2(y, x);
+}
+
 // The bearing bin of point (px, py) seen from the robot: the angle of the direction from
 // the robot to the point, relative to the heading, in [0, 2 pi], rounded to the nearest
 // of nangles bins (a full turn is bin 0 again).
 int bearing_bin(const Robot& me, double px, double py, int nangles) {
-    double angle = std::atan2(me.y - py, me.x - px) + kPi;
+    double angle = exact_atan2(me.y - py, me.x - px) + kPi;
     angle -= me.theta;
     if (angle < 0.0) angle += 2.0 * kPi;
     const int a = static_cast<int>(std::round(angle / (kPi * 2.0) * nangles));
