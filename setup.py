@@ -1,8 +1,8 @@
 """Builds the C++ core of evorobotpy: the network library `net` and the Er robot tasks.
 
-`pip install -e .` is the whole build: Cython translates each .pyx, the C++ compiler
-builds the core (evocore, every C++ source once) and the reference modules that re-export
-it, and the modules land where Python finds them from any folder (`import net`).
+`pip install -e .` is the whole build: Cython translates lib/core/evocore.pyx and the C++
+compiler builds it with every C++ source, once; the reference modules that re-export it
+(`import net`, `import ErDiscrim`, ...) are plain Python files beside it.
 """
 import os
 import sysconfig
@@ -37,14 +37,9 @@ CORE = ["lib/evonet/evonet.cpp", "lib/erdpole/dpole.cpp"] + [
                                    "ir_tables_data.cpp", "sensors.cpp", "erdiscrim.cpp",
                                    "erpredprey.cpp")]
 
-EXTENSIONS = [
-    cpp_module("evocore", "lib/core/evocore.pyx", CORE),
-    # the reference module names, re-exporting the core's classes
-    cpp_module("net", "lib/evonet/net.pyx"),
-    cpp_module("ErDpole", "lib/erdpole/ErDpole.pyx"),
-    cpp_module("ErDiscrim", "lib/robot-env/ErDiscrim.pyx"),
-    cpp_module("ErPredprey", "lib/robot-env/ErPredprey.pyx"),
-]
+# One extension; the reference module names (net, ErDpole, ErDiscrim, ErPredprey) are
+# plain Python modules in lib/core that re-export its classes (pyproject.toml).
+EXTENSIONS = [cpp_module("evocore", "lib/core/evocore.pyx", CORE)]
 
 setup(
     ext_modules=cythonize(EXTENSIONS, build_dir="build/cython",

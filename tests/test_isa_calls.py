@@ -22,7 +22,7 @@ import pytest
 from conftest import ROOT
 
 SOURCES = ["tests/cpp/lockstep_check.cpp", "lib/evonet/evonet.cpp", "lib/erdpole/dpole.cpp"]
-INCLUDES = ["lib/common", "lib/evonet", "lib/erdpole"]
+INCLUDES = ["lib/common", "lib/evonet", "lib/core", "lib/erdpole"]
 NO_INLINING = ["-std=c++17", "-O1", "-fno-inline", "-ffp-contract=off", "-D_GLIBCXX_ASSERTIONS"]
 SANITIZERS = ["-fsanitize=undefined,float-cast-overflow", "-fno-sanitize-recover=all"]
 

@@ -19,8 +19,9 @@
 #include <cmath>
 #include <string>
 
-#include "episode.h"
+#include "task.h"
 #include "task_buffers.h"
+#include "task_handle.h"
 
 namespace evo {
 
@@ -32,11 +33,16 @@ inline double sq(double x) { return pow(x, 2.0); }
 inline float sqf(float x) { return powf(x, 2.0f); }
 }  // namespace libm
 
-// What every twin holds besides its state: whether the episode has ended. A twin whose
-// numbers depend on having just been reset says so in its own start_episode().
-struct TwinEnv {
-    bool terminated = false;
-    void start_episode() {}
+// One episode of a twin (every twin's state has at most 4 values and 6 observations):
+// its state, where the episode starts (what Gymnasium's reset drew and returned),
+// whether it has ended, and whether the state is still the one reset drew
+// (MountainCarContinuous computes its first step in other types than the next ones).
+struct TwinState {
+    double s[4] = {0, 0, 0, 0};
+    double start[4] = {0, 0, 0, 0};
+    float start_obs[6] = {0, 0, 0, 0, 0, 0};
+    bool done = false;
+    bool from_reset = false;
 };
 
 // numpy.argmax: the first NaN, else the first of the largest
@@ -52,36 +58,38 @@ inline int argmax(const float* out, int n) {
 // CartPole-v1: push the cart left or right (the larger of the two outputs, the first on
 // a tie) with 10 N; Euler steps of 0.02 s; +1 a step until the pole leans beyond 12
 // degrees or the cart leaves [-2.4, 2.4].
-struct CartPole : TwinEnv {
-    static constexpr int ninputs = 4, noutputs = 2;
-    static constexpr double gravity = 9.8, masscart = 1.0, masspole = 0.1;
-    static constexpr double total_mass = masspole + masscart;
-    static constexpr double length = 0.5;   // half the pole's length
-    static constexpr double polemass_length = masspole * length;
-    static constexpr double force_mag = 10.0, tau = 0.02;
-    static constexpr double theta_threshold = 12 * 2 * M_PI / 360, x_threshold = 2.4;
+struct CartPole {
+    static constexpr int kInputs = 4, kOutputs = 2;
+    static constexpr double kGravity = 9.8, kMassCart = 1.0, kMassPole = 0.1;
+    static constexpr double kTotalMass = kMassPole + kMassCart;
+    static constexpr double kLength = 0.5;   // half the pole's length
+    static constexpr double kPoleMassLength = kMassPole * kLength;
+    static constexpr double kForceMag = 10.0, kTau = 0.02;
+    static constexpr double kThetaThreshold = 12 * 2 * M_PI / 360, kXThreshold = 2.4;
 
-    double s[4] = {0, 0, 0, 0};   // x, x_dot, theta, theta_dot
+    static constexpr int kStateSize = 4;   // x, x_dot, theta, theta_dot
 
-    void write_obs(float* obs) const {
+    static void write_obs(const double* s, float* obs) {
         for (int j = 0; j < 4; ++j) obs[j] = static_cast<float>(s[j]);
     }
 
-    double step(const float* act, float* obs) {
-        const double force = argmax(act, noutputs) == 1 ? force_mag : -force_mag;
+    double step(TwinState& st, const float* act, float* obs) const {
+        double* s = st.s;
+        bool& terminated = st.done;
+        const double force = argmax(act, kOutputs) == 1 ? kForceMag : -kForceMag;
         const double x = s[0], x_dot = s[1], theta = s[2], theta_dot = s[3];
         const double costheta = std::cos(theta), sintheta = std::sin(theta);
-        const double temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
-        const double thetaacc = (gravity * sintheta - costheta * temp)
-            / (length * (4.0 / 3.0 - masspole * (costheta * costheta) / total_mass));
-        const double xacc = temp - polemass_length * thetaacc * costheta / total_mass;
-        s[0] = x + tau * x_dot;
-        s[1] = x_dot + tau * xacc;
-        s[2] = theta + tau * theta_dot;
-        s[3] = theta_dot + tau * thetaacc;
-        terminated = s[0] < -x_threshold || s[0] > x_threshold || s[2] < -theta_threshold
-                     || s[2] > theta_threshold;
-        write_obs(obs);
+        const double temp = (force + kPoleMassLength * (theta_dot * theta_dot) * sintheta) / kTotalMass;
+        const double thetaacc = (kGravity * sintheta - costheta * temp)
+            / (kLength * (4.0 / 3.0 - kMassPole * (costheta * costheta) / kTotalMass));
+        const double xacc = temp - kPoleMassLength * thetaacc * costheta / kTotalMass;
+        s[0] = x + kTau * x_dot;
+        s[1] = x_dot + kTau * xacc;
+        s[2] = theta + kTau * theta_dot;
+        s[3] = theta_dot + kTau * thetaacc;
+        terminated = s[0] < -kXThreshold || s[0] > kXThreshold || s[2] < -kThetaThreshold
+                     || s[2] > kThetaThreshold;
+        write_obs(s, obs);
         return 1.0;   // the step that ends the episode scores too
     }
 };
@@ -89,24 +97,24 @@ struct CartPole : TwinEnv {
 // Acrobot-v1: two links, torque -1, 0 or +1 at the middle joint (the largest of the three
 // outputs, the first one on a tie), RK4 over 0.2 s, -1 per step until the tip rises
 // above the base by one link length.
-struct Acrobot : TwinEnv {
-    static constexpr int ninputs = 6, noutputs = 3;
-    static constexpr double pi = M_PI;
-    static constexpr double max_vel1 = 4 * pi, max_vel2 = 9 * pi;
-    static constexpr double dt = 0.2;
+struct Acrobot {
+    static constexpr int kInputs = 6, kOutputs = 3;
+    static constexpr double kPi = M_PI;
+    static constexpr double kMaxVel1 = 4 * kPi, kMaxVel2 = 9 * kPi;
+    static constexpr double kDt = 0.2;
 
-    double s[4] = {0, 0, 0, 0};   // theta1, theta2, dtheta1, dtheta2
+    static constexpr int kStateSize = 4;   // theta1, theta2, dtheta1, dtheta2
 
-    // d/dt of (theta1, theta2, dtheta1, dtheta2) under torque a (Sutton and Barto's book
+    // d/kDt of (theta1, theta2, dtheta1, dtheta2) under torque a (Sutton and Barto's book
     // equations; unit masses and lengths, centres of mass at 0.5, inertia 1, g 9.8)
     static void derivatives(const double* y, double a, double* dy) {
         const double theta1 = y[0], theta2 = y[1], dtheta1 = y[2], dtheta2 = y[3];
         const double c2 = std::cos(theta2), s2 = std::sin(theta2);
         const double d1 = ((0.25 + (1.25 + 1.0 * c2)) + 1.0) + 1.0;
         const double d2 = (0.25 + 0.5 * c2) + 1.0;
-        const double phi2 = 4.9 * std::cos((theta1 + theta2) - pi / 2.0);
+        const double phi2 = 4.9 * std::cos((theta1 + theta2) - kPi / 2.0);
         const double phi1 = (((-0.5 * libm::sq(dtheta2)) * s2 - ((1.0 * dtheta2) * dtheta1) * s2)
-                             + (1.5 * 9.8) * std::cos(theta1 - pi / 2)) + phi2;
+                             + (1.5 * 9.8) * std::cos(theta1 - kPi / 2)) + phi2;
         const double ddtheta2 = (((a + d2 / d1 * phi1) - (0.5 * libm::sq(dtheta1)) * s2) - phi2)
                                 / (1.25 - libm::sq(d2) / d1);
         const double ddtheta1 = -(d2 * ddtheta2 + phi1) / d1;
@@ -131,7 +139,7 @@ struct Acrobot : TwinEnv {
         return r;
     }
 
-    void write_obs(float* obs) const {
+    static void write_obs(const double* s, float* obs) {
         obs[0] = static_cast<float>(std::cos(s[0]));
         obs[1] = static_cast<float>(std::sin(s[0]));
         obs[2] = static_cast<float>(std::cos(s[1]));
@@ -140,9 +148,11 @@ struct Acrobot : TwinEnv {
         obs[5] = static_cast<float>(s[3]);
     }
 
-    double step(const float* act, float* obs) {
-        const double torque = argmax(act, noutputs) - 1.0;
-        const double h = dt, h2 = h / 2.0, h6 = h / 6.0;   // one RK4 step over [0, dt]
+    double step(TwinState& st, const float* act, float* obs) const {
+        double* s = st.s;
+        bool& terminated = st.done;
+        const double torque = argmax(act, kOutputs) - 1.0;
+        const double h = kDt, h2 = h / 2.0, h6 = h / 6.0;   // one RK4 step over [0, kDt]
         double k1[4], k2[4], k3[4], k4[4], y[4];
         derivatives(s, torque, k1);
         for (int j = 0; j < 4; ++j) y[j] = s[j] + h2 * k1[j];
@@ -153,12 +163,12 @@ struct Acrobot : TwinEnv {
         derivatives(y, torque, k4);
         double next[4];
         for (int j = 0; j < 4; ++j) next[j] = s[j] + h6 * (((k1[j] + 2 * k2[j]) + 2 * k3[j]) + k4[j]);
-        s[0] = wrap(next[0], -pi, pi);
-        s[1] = wrap(next[1], -pi, pi);
-        s[2] = bound(next[2], -max_vel1, max_vel1);
-        s[3] = bound(next[3], -max_vel2, max_vel2);
+        s[0] = wrap(next[0], -kPi, kPi);
+        s[1] = wrap(next[1], -kPi, kPi);
+        s[2] = bound(next[2], -kMaxVel1, kMaxVel1);
+        s[3] = bound(next[3], -kMaxVel2, kMaxVel2);
         terminated = -std::cos(s[0]) - std::cos(s[1] + s[0]) > 1.0;
-        write_obs(obs);
+        write_obs(s, obs);
         return terminated ? 0.0 : -1.0;
     }
 };
@@ -166,14 +176,14 @@ struct Acrobot : TwinEnv {
 // Pendulum-v1: swing a pendulum up with a torque clipped to [-2, 2]; each step costs
 // angle^2 + 0.1 speed^2 + 0.001 torque^2 (the angle from upright in [-pi, pi)), g 10,
 // unit mass and length, speed clipped to [-8, 8], 0.05 s per step, never terminates.
-struct Pendulum : TwinEnv {
-    static constexpr int ninputs = 3, noutputs = 1;
-    static constexpr double pi = M_PI;
-    static constexpr double dt = 0.05;
-    static constexpr float max_torque = 2.0f;
-    static constexpr double max_speed = 8;
+struct Pendulum {
+    static constexpr int kInputs = 3, kOutputs = 1;
+    static constexpr double kPi = M_PI;
+    static constexpr double kDt = 0.05;
+    static constexpr float kMaxTorque = 2.0f;
+    static constexpr double kMaxSpeed = 8;
 
-    double s[2] = {0, 0};   // theta, dtheta
+    static constexpr int kStateSize = 2;   // theta, dtheta
 
     // NumPy's % on floats: the sign of the divisor
     static double remainder(double a, double b) {
@@ -186,28 +196,29 @@ struct Pendulum : TwinEnv {
         return mod;
     }
 
-    static double angle_normalize(double x) { return remainder(x + pi, 2 * pi) - pi; }
+    static double angle_normalize(double x) { return remainder(x + kPi, 2 * kPi) - kPi; }
 
     // numpy.clip: a NaN stays NaN
     template <class T>
     static T clip(T x, T lo, T hi) { return std::isnan(x) ? x : std::min(std::max(x, lo), hi); }
 
-    void write_obs(float* obs) const {
+    static void write_obs(const double* s, float* obs) {
         obs[0] = static_cast<float>(std::cos(s[0]));
         obs[1] = static_cast<float>(std::sin(s[0]));
         obs[2] = static_cast<float>(s[1]);
     }
 
-    double step(const float* act, float* obs) {
+    double step(TwinState& st, const float* act, float* obs) const {
+        double* s = st.s;
         const double th = s[0], thdot = s[1];
-        const float u = clip(act[0], -max_torque, max_torque);
+        const float u = clip(act[0], -kMaxTorque, kMaxTorque);
         const double costs = (libm::sq(angle_normalize(th)) + 0.1 * libm::sq(thdot))
                              + static_cast<double>(0.001f * libm::sqf(u));
-        double newthdot = thdot + ((15.0 * std::sin(th)) + static_cast<double>(3.0f * u)) * dt;
-        newthdot = clip(newthdot, -max_speed, max_speed);
-        s[0] = th + newthdot * dt;
+        double newthdot = thdot + ((15.0 * std::sin(th)) + static_cast<double>(3.0f * u)) * kDt;
+        newthdot = clip(newthdot, -kMaxSpeed, kMaxSpeed);
+        s[0] = th + newthdot * kDt;
         s[1] = newthdot;
-        write_obs(obs);
+        write_obs(s, obs);
         return -costs;
     }
 };
@@ -256,36 +267,36 @@ inline bool eq(Scalar a, Scalar b) { return compare(a, b, [](auto x, auto y) { r
 // 0.1 a^2 of the unclipped action, and reaching the flag gives 100.
 // The state Gymnasium's reset draws is a float64 array, the one its steps leave is
 // float32: the first step of an episode computes in other types than the next ones.
-struct MountainCarContinuous : TwinEnv {
-    static constexpr int ninputs = 2, noutputs = 1;
-    static constexpr double min_action = -1.0, max_action = 1.0;
-    static constexpr double min_position = -1.2, max_position = 0.6, max_speed = 0.07;
-    static constexpr double goal_position = 0.45, goal_velocity = 0, power = 0.0015;
+struct MountainCarContinuous {
+    static constexpr int kInputs = 2, kOutputs = 1;
+    static constexpr double kMinAction = -1.0, kMaxAction = 1.0;
+    static constexpr double kMinPosition = -1.2, kMaxPosition = 0.6, kMaxSpeed = 0.07;
+    static constexpr double kGoalPosition = 0.45, kGoalVelocity = 0, kPower = 0.0015;
 
-    double s[2] = {0, 0};   // position, velocity
-    bool from_reset = false;   // s is what reset drew (float64), not what a step left (float32)
+    static constexpr int kStateSize = 2;   // position, velocity
 
-    void start_episode() { from_reset = true; }
-
-    double step(const float* act, float* obs) {
+    double step(TwinState& st, const float* act, float* obs) const {
         using namespace numpy_scalar;
+        double* s = st.s;
+        bool& terminated = st.done;
+        bool& from_reset = st.from_reset;   // s is what reset drew (float64), not what a step left (float32)
         const Kind held = from_reset ? Kind::f64 : Kind::f32;
         Scalar position{s[0], held}, velocity{s[1], held};
         const Scalar action{act[0], Kind::f32};
         Scalar force = action;   // Python's min(max(action, -1.0), 1.0)
-        if (gt(py(min_action), force)) force = py(min_action);
-        if (lt(py(max_action), force)) force = py(max_action);
+        if (gt(py(kMinAction), force)) force = py(kMinAction);
+        if (lt(py(kMaxAction), force)) force = py(kMaxAction);
 
         const Scalar gravity = mul(py(0.0025), py(std::cos(mul(py(3), position).v)));
-        velocity = add(velocity, sub(mul(force, py(power)), gravity));
-        if (gt(velocity, py(max_speed))) velocity = py(max_speed);
-        if (lt(velocity, py(-max_speed))) velocity = py(-max_speed);
+        velocity = add(velocity, sub(mul(force, py(kPower)), gravity));
+        if (gt(velocity, py(kMaxSpeed))) velocity = py(kMaxSpeed);
+        if (lt(velocity, py(-kMaxSpeed))) velocity = py(-kMaxSpeed);
         position = add(position, velocity);
-        if (gt(position, py(max_position))) position = py(max_position);
-        if (lt(position, py(min_position))) position = py(min_position);
-        if (eq(position, py(min_position)) && lt(velocity, py(0))) velocity = py(0);
+        if (gt(position, py(kMaxPosition))) position = py(kMaxPosition);
+        if (lt(position, py(kMinPosition))) position = py(kMinPosition);
+        if (eq(position, py(kMinPosition)) && lt(velocity, py(0))) velocity = py(0);
 
-        terminated = ge(position, py(goal_position)) && ge(velocity, py(goal_velocity));
+        terminated = ge(position, py(kGoalPosition)) && ge(velocity, py(kGoalVelocity));
         const double reward = (terminated ? 100.0 : 0.0) - libm::sq(act[0]) * 0.1;
         // the new state is float32 (Gymnasium's array); GCC 12's SLP vectorizer drops the
         // rounding if the doubles are rounded where they are stored, so round them first
@@ -299,61 +310,59 @@ struct MountainCarContinuous : TwinEnv {
     }
 };
 
-// What the Python wrapper holds of any twin: one step from a state (for the tests), or a
-// whole episode with a network from the state and first observation of Gymnasium's reset
-// (which draws the state with its generator and may compute that observation in float32).
-struct ClassicTask {
-    TaskBuffers buf;
-    virtual ~ClassicTask() = default;
-    virtual int ninputs() const = 0;
-    virtual int noutputs() const = 0;
+// A twin in the shape of every task (lib/core/task.h): Physics is the description, a
+// TwinState one episode. reset() goes back to the episode's start, which the Python side
+// hands in from Gymnasium's own reset (set_start): Gymnasium's generator draws it.
+template <class Physics>
+struct TwinModel : Physics {
+    static constexpr int kRobots = 1;
+    TwinState new_state() const { return TwinState{}; }
+    void reset(TwinState& st, float* obs) const {
+        for (int j = 0; j < Physics::kStateSize; ++j) st.s[j] = st.start[j];
+        for (int j = 0; j < Physics::kInputs; ++j) obs[j] = st.start_obs[j];
+        st.done = false;
+        st.from_reset = true;
+    }
+    void observe(const TwinState& st, float* obs) const { Physics::write_obs(st.s, obs); }
+    int render_records_needed() const { return 0; }
+    bool render(const TwinState&, double*, int) const { return false; }
+};
+
+template <class Physics>
+class ClassicTwin : public Task<TwinModel<Physics>, TwinState> {
+public:
+    void seed(uint64_t) {}  // the starts come from Gymnasium's generator
+    void set_start(const double* state, const float* obs) {
+        for (int j = 0; j < Physics::kStateSize; ++j) this->state_.start[j] = state[j];
+        for (int j = 0; j < Physics::kInputs; ++j) this->state_.start_obs[j] = obs[j];
+    }
+};
+
+// What the Python wrapper holds of any twin: the task interface, and the state for the
+// tests (one step from a state) and for whole episodes from Gymnasium's start.
+class ClassicTwinHandle : public TaskHandle {
+public:
     virtual int nstate() const = 0;
     virtual double* state() = 0;
     virtual void clear_done() = 0;
-    virtual double step() = 0;
-    virtual bool done() const = 0;
-    virtual EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) = 0;
+    virtual void set_start(const double* state, const float* obs) = 0;
 };
 
-// A twin as a task of episode.h's run_episode: reset() goes back to the start.
-template <class Env>
-struct ClassicTwin final : ClassicTask {
-    static constexpr int state_size = sizeof(Env::s) / sizeof(double);
-    Env env;
-    double start_state[state_size] = {};
-    float start_obs[Env::ninputs] = {};
-
-    int ninputs() const override { return Env::ninputs; }
-    int noutputs() const override { return Env::noutputs; }
-    int nstate() const override { return state_size; }
-    double* state() override { return env.s; }
-    void clear_done() override { env.terminated = false; }
-    bool done() const override { return env.terminated; }
-    double step() override {
-        const double reward = env.step(buf.act, buf.obs);
-        *buf.done = env.terminated;
-        return reward;
-    }
-    void reset() {
-        env.start_episode();
-        for (int j = 0; j < state_size; ++j) env.s[j] = start_state[j];
-        for (int j = 0; j < Env::ninputs; ++j) buf.obs[j] = start_obs[j];
-        env.terminated = false;
-        *buf.done = 0;
-    }
-    EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) override {
-        for (int j = 0; j < state_size; ++j) start_state[j] = state[j];
-        for (int j = 0; j < Env::ninputs; ++j) start_obs[j] = obs[j];
-        return run_episode(net, *this, maxsteps);
-    }
+template <class Physics>
+class ClassicTwinHandleOf final : public TaskHandleOf<ClassicTwin<Physics>, ClassicTwinHandle> {
+public:
+    int nstate() const override { return Physics::kStateSize; }
+    double* state() override { return this->task.state().s; }
+    void clear_done() override { this->task.state().done = false; }
+    void set_start(const double* state, const float* obs) override { this->task.set_start(state, obs); }
 };
 
 // The twin of a Gymnasium id, or nullptr if there is none.
-inline ClassicTask* make_classic_twin(const std::string& name) {
-    if (name == "CartPole-v1") return new ClassicTwin<CartPole>();
-    if (name == "Acrobot-v1") return new ClassicTwin<Acrobot>();
-    if (name == "Pendulum-v1") return new ClassicTwin<Pendulum>();
-    if (name == "MountainCarContinuous-v0") return new ClassicTwin<MountainCarContinuous>();
+inline ClassicTwinHandle* make_classic_twin(const std::string& name) {
+    if (name == "CartPole-v1") return new ClassicTwinHandleOf<CartPole>();
+    if (name == "Acrobot-v1") return new ClassicTwinHandleOf<Acrobot>();
+    if (name == "Pendulum-v1") return new ClassicTwinHandleOf<Pendulum>();
+    if (name == "MountainCarContinuous-v0") return new ClassicTwinHandleOf<MountainCarContinuous>();
     return nullptr;
 }
 

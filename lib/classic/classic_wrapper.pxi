@@ -5,17 +5,12 @@
 from libcpp.string cimport string
 
 cdef extern from "classic_control.h" namespace "evo":
-    cdef cppclass ClassicTask:
-        TaskBuffers buf
-        int ninputs()
-        int noutputs()
+    cdef cppclass ClassicTwinHandle(TaskHandle):
         int nstate()
         double* state()
         void clear_done()
-        double step()
-        cbool done()
-        EpisodeResult run(Evonet& net, const double* state, const float* obs, int maxsteps) except + nogil
-    ClassicTask* make_classic_twin(const string& name)
+        void set_start(const double* state, const float* obs)
+    ClassicTwinHandle* make_classic_twin(const string& name) except +
 
 CLASSIC_TWINS = ("CartPole-v1", "Acrobot-v1", "Pendulum-v1", "MountainCarContinuous-v0")
 
@@ -26,48 +21,34 @@ cdef class ClassicTwinTask(_ErProblemBase):
     buffers and an int32 done flag with copyObs/copyAct/copyDone, then either step from
     a state (set_state, step, get_state: one Gymnasium step each, for the tests) or run a
     whole episode with run_episode from the state and observation Gymnasium's reset gave."""
-    cdef ClassicTask* task
+    cdef ClassicTwinHandle* twin
     cdef readonly str name
 
     def __cinit__(self, str name):
-        self.task = make_classic_twin(name.encode())
-        if self.task == NULL:
+        self.twin = make_classic_twin(name.encode())
+        if self.twin == NULL:
             raise ValueError(f"ClassicTwinTask: no compiled twin of {name!r} "
                              f"(there are: {', '.join(CLASSIC_TWINS)})")
         self.name = name
-        self._buf = &self.task.buf
-        self._ninputs, self._noutputs, self._nrobots = self.task.ninputs(), self.task.noutputs(), 1
-        self._records = 0
-
-    def __dealloc__(self):
-        del self.task
-
-    cdef int _done_flag(self):
-        return self.task.done()
+        self._hold(self.twin)
 
     @property
     def nstate(self):
         """Length of the state (Gymnasium's env.unwrapped.state)."""
-        return self.task.nstate()
+        return self.twin.nstate()
 
     def get_state(self):
         """The state as a float64 array (a copy)."""
-        cdef double* s = self.task.state()
-        return np.array([s[j] for j in range(self.task.nstate())], dtype=np.float64)
+        cdef double* s = self.twin.state()
+        return np.array([s[j] for j in range(self.twin.nstate())], dtype=np.float64)
 
     def set_state(self, state):
         """Sets the state (Gymnasium's order) and clears done; the observation is untouched."""
         cdef double[::1] v = self._checked_state(state, "set_state")
-        cdef double* s = self.task.state()
-        for j in range(self.task.nstate()):
+        cdef double* s = self.twin.state()
+        for j in range(self.twin.nstate()):
             s[j] = v[j]
-        self.task.clear_done()
-
-    def step(self):
-        """One step with the registered action; writes the observation and done; returns
-        the reward."""
-        self._require_buffers()
-        return self.task.step()
+        self.twin.clear_done()
 
     def run_episode(self, netobj, state, first_obs, int maxsteps):
         """A whole episode in C++ without the GIL, from `state` and `first_obs` (what
@@ -80,16 +61,13 @@ cdef class ClassicTwinTask(_ErProblemBase):
         if o.shape[0] != self._ninputs:
             raise ValueError(f"run_episode: expected an observation of {self._ninputs} values, "
                              f"got {o.shape[0]}")
-        keep_alive = self._kept_alive(pn)
-        cdef EpisodeResult r
-        with nogil:
-            r = self.task.run(pn.cnet[0], &v[0], &o[0], maxsteps)
-        del keep_alive
-        return r.total_reward, r.steps, self.get_state()
+        self.twin.set_start(&v[0], &o[0])
+        total, steps = _ErProblemBase.run_episode(self, netobj, maxsteps)
+        return total, steps, self.get_state()
 
     cdef double[::1] _checked_state(self, state, str what):
         cdef double[::1] v = np.ascontiguousarray(state, dtype=np.float64).reshape(-1)
-        if v.shape[0] != self.task.nstate():
-            raise ValueError(f"{what}: {self.name} has a state of {self.task.nstate()} values, "
+        if v.shape[0] != self.twin.nstate():
+            raise ValueError(f"{what}: {self.name} has a state of {self.twin.nstate()} values, "
                              f"got {v.shape[0]}")
         return v

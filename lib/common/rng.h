@@ -56,7 +56,7 @@ public:
         const uint64_t bits = engine_();
         const double x = abscissa(bits);
         if (x < zig_.x[(bits & 127) + 1]) return with_sign(x, (bits & 128) << 56);  // the core
-        return beyondCore(bits, x);
+        return beyond_core(bits, x);
     }
 
     // n standard normals: the same numbers, from the same draws, as n calls of
@@ -83,7 +83,7 @@ public:
 private:
     // The draw `bits` (abscissa x) fell outside its layer's core: the tail, the wedge
     // under the curve, or a new draw.
-    __attribute__((noinline)) double beyondCore(uint64_t bits, double x) {
+    __attribute__((noinline)) double beyond_core(uint64_t bits, double x) {
         for (;;) {
             const int i = static_cast<int>(bits & 127);
             const uint64_t sign = (bits & 128) << 56;       // bit 7 moved to the sign bit

@@ -1,6 +1,8 @@
-# What the three Er task classes share (included by evocore.pyx): registering and
-# checking the NumPy buffers, which are kept referenced here so they outlive their use by
-# C++; the sizes, read from the C++ task by the subclass; the checks of run_episode.
+# What every task class of the core shares (included by evocore.pyx): it holds its C++
+# task through the one interface evo::TaskHandle (lib/core/task_handle.h), so registering
+# and checking the NumPy buffers (kept referenced here so they outlive their use by C++),
+# the sizes, seeding, reset, step, render and whole episodes with a network are written
+# once, here. A subclass builds its handle in __cinit__ and adds what only its task has.
 
 cdef extern from "task_buffers.h" namespace "evo":
     cdef cppclass TaskBuffers:
@@ -13,8 +15,25 @@ cdef extern from "episode.h" namespace "evo":
     cdef cppclass EpisodeResult:
         double total_reward
         int steps
-    EpisodeResult run_episode[T](Evonet&, T&, int) except + nogil
-    void run_episodes[T](Evonet&, T&, int, int, EpisodeResult*) except + nogil
+
+cdef extern from "task_handle.h" namespace "evo":
+    cdef cppclass TaskHandle:
+        TaskBuffers& buffers()
+        int ninputs()
+        int noutputs()
+        int nrobots()
+        int render_records_needed()
+        void seed(uint64_t)
+        void reset() except +
+        double step() except +
+        cbool done()
+        cbool render(double*, int)
+        EpisodeResult run_episode(Evonet&, int) except + nogil
+        void run_episodes(Evonet&, int, int, EpisodeResult*) except + nogil
+    cdef cppclass TaskHandleOf[T](TaskHandle):
+        TaskHandleOf() except +
+        TaskHandleOf(int) except +
+        T task
 
 cdef extern from "records.h" namespace "evo::RecordWriter":
     int kRecordSize
@@ -25,11 +44,22 @@ cdef list _episode_list(vector[EpisodeResult]& results):
 
 
 cdef class _ErProblemBase:
+    cdef TaskHandle* _task
     cdef TaskBuffers* _buf
     cdef int _ninputs, _noutputs, _nrobots, _records
     cdef object _obs, _act, _done, _dobj
     cdef double* _dobj_ptr
     cdef int _dobj_len
+
+    cdef void _hold(self, TaskHandle* task):
+        """Take `task` (a new object, deleted with this one) and read its sizes."""
+        self._task = task
+        self._buf = &task.buffers()
+        self._ninputs, self._noutputs, self._nrobots = task.ninputs(), task.noutputs(), task.nrobots()
+        self._records = task.render_records_needed()
+
+    def __dealloc__(self):
+        del self._task
 
     @property
     def ninputs(self):
@@ -78,20 +108,57 @@ cdef class _ErProblemBase:
         self._dobj_len = dobj.size
         self._dobj = dobj
 
+    def seed(self, s):
+        """Seeds the task's own generator (seed 0 until called): an integer in [0, 2**64)."""
+        self._task.seed(checked_seed(s, "seed"))
+
+    def reset(self):
+        """A new episode's start; writes the first observation and clears done."""
+        self._require_buffers()
+        self._task.reset()
+
+    def step(self):
+        """Reads the actions, advances one control step, writes observation and done;
+        returns the reward."""
+        self._require_buffers()
+        return self._task.step()
+
+    def render(self):
+        """Fills the display buffer registered with copyDobj."""
+        self._require_dobj()
+        self._task.render(self._dobj_ptr, self._dobj_len)
+
     def isDone(self):
-        return bool(self._done_flag())
+        return bool(self._task.done())
 
     def close(self):
         pass
 
-    cdef int _done_flag(self):
-        return 0
+    def run_episode(self, netobj, int maxsteps):
+        """A whole episode in C++, without the GIL: reset, the network's resetNet, then up
+        to maxsteps of updateNet and step until done. The same numbers as the per-step
+        Python loop, to the last bit. Returns (total_reward, steps)."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        keep_alive = self._kept_alive(pn)
+        cdef EpisodeResult r
+        with nogil:
+            r = self._task.run_episode(pn.cnet[0], maxsteps)
+        del keep_alive
+        return r.total_reward, r.steps
 
-    cdef uint64_t _seed_value(self, s) except? 0:
-        s = int(s)
-        if s < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {s}")
-        return <uint64_t>(s & 0xFFFFFFFFFFFFFFFF)
+    def run_episodes(self, netobj, int n, int maxsteps):
+        """n episodes in one call without the GIL, as n calls of run_episode would run
+        them: a list of (total_reward, steps) (ErDpole runs them in lock-step when the
+        network lets the episodes be independent, lib/common/README.md)."""
+        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
+        if n < 1:
+            raise ValueError(f"run_episodes: the number of episodes must be >= 1, got {n}")
+        cdef vector[EpisodeResult] results = vector[EpisodeResult](n)
+        keep_alive = self._kept_alive(pn)
+        with nogil:
+            self._task.run_episodes(pn.cnet[0], n, maxsteps, results.data())
+        del keep_alive
+        return _episode_list(results)
 
     cdef int _require_buffers(self) except -1:
         if not self._buf.ready():
@@ -125,11 +192,6 @@ cdef class _ErProblemBase:
             raise ValueError("run_episode: the network must read this task's observation buffer "
                              "(copyInput) and write its action buffer (copyOutput)")
         return pn
-
-    cdef int _episodes_count(self, int n) except -1:
-        if n < 1:
-            raise ValueError(f"run_episodes: the number of episodes must be >= 1, got {n}")
-        return n
 
     cdef tuple _kept_alive(self, PyEvonet pn):
         """Every array C++ points into during an episode: while run_episode holds these,

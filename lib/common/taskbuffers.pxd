@@ -1,4 +1,4 @@
-# The one check for the NumPy buffers handed to C++: the network's (genotype, inputs,
+# The one check for the NumPy buffers handed to C++ (and the one rule for seeds): the network's (genotype, inputs,
 # outputs, activations, normalisation) and the tasks' (observation, action, done, display
 # list). Inline only, so `from taskbuffers cimport checked_buffer` needs no compiled module.
 
@@ -23,3 +23,15 @@ cdef inline object checked_buffer(object arr, object dtype, Py_ssize_t size, bin
     if not at_least and arr.size != size:
         raise ValueError(f"{what}: expected {size} elements, got {arr.size}")
     return arr
+
+
+cdef inline unsigned long long checked_seed(object s, str what) except? 0:
+    """The one rule for seeds, for networks and tasks alike: an integer in [0, 2**64);
+    anything else raises TypeError/ValueError naming the method."""
+    import numbers
+    if isinstance(s, bool) or not isinstance(s, numbers.Integral):
+        raise TypeError(f"{what}: a seed must be an integer, got {type(s).__name__}")
+    s = int(s)
+    if s < 0 or s >= 2 ** 64:
+        raise ValueError(f"{what}: a seed must be in [0, 2**64), got {s}")
+    return s

@@ -18,7 +18,7 @@ from libc.string cimport memcpy
 from libcpp cimport bool as cbool
 from libcpp.vector cimport vector
 
-from taskbuffers cimport checked_buffer
+from taskbuffers cimport checked_buffer, checked_seed
 
 cnp.import_array()
 

@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <cstring>
-
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "episode.h"
@@ -26,13 +27,13 @@ namespace {
 using M = DpoleModel;
 
 // Drawing layout (pixels, y up): 50 px per metre, track centre at x = 200 px.
-constexpr double kPixelsPerMetre = DpoleTask::kPixelsPerMetre;
+constexpr double kPixelsPerMetre = M::kPixelsPerMetre;
 constexpr double kCentreX = 200.0;
 constexpr double kTrackY = 100.0;
 constexpr double kCartHalfWidth = 12.0;
 constexpr double kCartHeight = 10.0;
 constexpr double kWheelRadius = 3.0;
-using State = std::array<double, M::state_size>;
+using State = std::array<double, M::kStateSize>;
 }  // namespace
 
 // Per-pole constants of the equations, so a derivative evaluation has no division but one.
@@ -43,31 +44,31 @@ struct PoleTerms {
     double minus075_l;    // -0.75 / l
 };
 constexpr PoleTerms kPole[2] = {
-    {M::pole_mass[0] * M::pole_half_length[0], M::hinge_friction / (M::pole_mass[0] * M::pole_half_length[0]),
-     0.75 * M::pole_mass[0], -0.75 / M::pole_half_length[0]},
-    {M::pole_mass[1] * M::pole_half_length[1], M::hinge_friction / (M::pole_mass[1] * M::pole_half_length[1]),
-     0.75 * M::pole_mass[1], -0.75 / M::pole_half_length[1]},
+    {M::kPoleMass[0] * M::kPoleHalfLength[0], M::kHingeFriction / (M::kPoleMass[0] * M::kPoleHalfLength[0]),
+     0.75 * M::kPoleMass[0], -0.75 / M::kPoleHalfLength[0]},
+    {M::kPoleMass[1] * M::kPoleHalfLength[1], M::kHingeFriction / (M::kPoleMass[1] * M::kPoleHalfLength[1]),
+     0.75 * M::kPoleMass[1], -0.75 / M::kPoleHalfLength[1]},
 };
 
 // A value of type T (double, or v4d: four episodes in lock-step) with v on every lane.
 template <class T> DPOLE_INLINE T splat(double v) { return v; }
 template <> DPOLE_INLINE v4d splat<v4d>(double v) { return v4d{v, v, v, v}; }
 
-template <class T> using StateOf = std::array<T, M::state_size>;
+template <class T> using StateOf = std::array<T, M::kStateSize>;
 
-// One sin and one cos per pole; one division; no branches but the range test in sinCos.
+// One sin and one cos per pole; one division; no branches but the range test in sin_cos.
 // T is double, or v4d for four episodes: the same operations on every lane.
 template <class T>
 DPOLE_INLINE void derivatives(const StateOf<T>& s, T force, StateOf<T>& ds) {
     T num = force;
-    T den = splat<T>(M::cart_mass + M::pole_mass[0] + M::pole_mass[1]);
+    T den = splat<T>(M::kCartMass + M::kPoleMass[0] + M::kPoleMass[1]);
     T sin_th[2], cos_th[2], fric[2];
     for (int i = 0; i < 2; ++i) {
         const T thd = s[3 + 2 * i];
         const PoleTerms& p = kPole[i];
-        sinCos(s[2 + 2 * i], sin_th[i], cos_th[i]);
+        sin_cos(s[2 + 2 * i], sin_th[i], cos_th[i]);
         fric[i] = p.friction * thd;
-        num += p.ml * thd * thd * sin_th[i] + p.m075 * cos_th[i] * (fric[i] + M::gravity * sin_th[i]);
+        num += p.ml * thd * thd * sin_th[i] + p.m075 * cos_th[i] * (fric[i] + M::kGravity * sin_th[i]);
         den -= p.m075 * cos_th[i] * cos_th[i];      // m (1 - 0.75 cos^2)
     }
     const T xdd = num / den;
@@ -75,13 +76,13 @@ DPOLE_INLINE void derivatives(const StateOf<T>& s, T force, StateOf<T>& ds) {
     ds[1] = xdd;
     for (int i = 0; i < 2; ++i) {
         ds[2 + 2 * i] = s[3 + 2 * i];
-        ds[3 + 2 * i] = kPole[i].minus075_l * (xdd * cos_th[i] + M::gravity * sin_th[i] + fric[i]);
+        ds[3 + 2 * i] = kPole[i].minus075_l * (xdd * cos_th[i] + M::kGravity * sin_th[i] + fric[i]);
     }
 }
 
 template <class T>
 DPOLE_INLINE void rk4(StateOf<T>& s, T force) {
-    constexpr double h = M::tau, half = 0.5 * M::tau;
+    constexpr double h = M::kTau, half = 0.5 * M::kTau;
     StateOf<T> k1, k2, k3, k4, tmp;
     derivatives(s, force, k1);
     for (int j = 0; j < 6; ++j) tmp[j] = s[j] + half * k1[j];
@@ -99,44 +100,38 @@ static double force_of(float action) {
     double a = action;
     if (a > 1.0) a = 1.0;
     if (a < -1.0) a = -1.0;
-    return M::force_magnitude * a;
+    return M::kForceMagnitude * a;
 }
 
 // Written as "not inside" so that a NaN state (e.g. from a NaN action) counts as failure.
 static bool failed(const State& x) {
-    const bool inside = std::fabs(x[0]) <= M::track_limit &&
-                        std::fabs(x[2]) <= M::angle_limit &&
-                        std::fabs(x[4]) <= M::angle_limit;
+    const bool inside = std::fabs(x[0]) <= M::kTrackLimit &&
+                        std::fabs(x[2]) <= M::kAngleLimit &&
+                        std::fabs(x[4]) <= M::kAngleLimit;
     return !inside;
 }
 
-void DpoleTask::observe(const DpoleState& s, float* obs) {
-    obs[0] = static_cast<float>(s.x[0] / M::x_scale);
-    obs[1] = static_cast<float>(s.x[2] / M::angle_scale);
-    obs[2] = static_cast<float>(s.x[4] / M::angle_scale);
+void DpoleModel::observe(const DpoleState& s, float* obs) const {
+    obs[0] = static_cast<float>(s.x[0] / M::kXScale);
+    obs[1] = static_cast<float>(s.x[2] / M::kAngleScale);
+    obs[2] = static_cast<float>(s.x[4] / M::kAngleScale);
 }
 
 // U(-r, r) from the top 53 bits of one draw (Rng::uniform): the same numbers on every
 // platform, and those std::mt19937_64 gave before (Rng's engine is that generator).
-void DpoleTask::draw_start(Rng& rng, State& x) {
-    for (int j = 0; j < M::state_size; ++j) x[j] = M::init_range[j] * (2.0 * rng.uniform() - 1.0);
+void DpoleModel::draw_start(Rng& rng, State& x) {
+    for (int j = 0; j < M::kStateSize; ++j) x[j] = M::kInitRange[j] * (2.0 * rng.uniform() - 1.0);
 }
 
-void DpoleTask::reset(DpoleState& s, float* obs) {
+void DpoleModel::reset(DpoleState& s, float* obs) const {
     draw_start(s.rng, s.x);
     s.done = false;
     observe(s, obs);
 }
 
-void DpoleTask::set_state(DpoleState& s, const State& x, float* obs) {
-    s.x = x;
-    s.done = false;
-    observe(s, obs);
-}
-
-double DpoleTask::step(DpoleState& s, const float* act, float* obs) {
+double DpoleModel::step(DpoleState& s, const float* act, float* obs) const {
     const double force = force_of(act[0]);
-    for (int k = 0; k < M::rk4_steps_per_action; ++k) rk4<double>(s.x, force);
+    for (int k = 0; k < M::kRk4StepsPerAction; ++k) rk4<double>(s.x, force);
     s.done = failed(s.x);
     observe(s, obs);
     return s.done ? 0.0 : 1.0;
@@ -173,27 +168,29 @@ private:
     std::vector<double> x_;
 };
 
-DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
-                           State& last, bool& last_done) {
-    const int n = nets.nnetworks();
-    std::vector<float> obs(static_cast<size_t>(M::ninputs) * n), act(static_cast<size_t>(n), 0.0f);
+// The n episodes' starts are drawn from `rng` in episode order; batch holds n networks'
+// states of net's layout, stepped with net's parameters.
+DPOLE_INLINE void lockstep(const DpoleModel& model, EvonetBatch& batch, const double* params,
+                           Rng& rng, int maxsteps, EpisodeResult* out, State& last, bool& last_done) {
+    const int n = batch.size();
+    std::vector<float> obs(static_cast<size_t>(M::kInputs) * n), act(static_cast<size_t>(n), 0.0f);
     std::vector<uint8_t> active(static_cast<size_t>(n), maxsteps > 0 ? 1 : 0);
     DpoleLanes lanes(n);
     DpoleState s;  // one episode's state, for the scalar functions
     for (int e = 0; e < n; ++e) {
-        DpoleTask::draw_start(rng, s.x);
+        DpoleModel::draw_start(rng, s.x);
         for (int j = 0; j < 6; ++j) lanes.at(e, j) = s.x[j];
-        DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+        model.observe(s, &obs[static_cast<size_t>(M::kInputs) * e]);
         out[e] = EpisodeResult{0.0, 0};
     }
     last = lanes.state(n - 1);
     last_done = false;
-    nets.setInput(obs.data());
-    nets.setOutput(act.data());
-    nets.resetNet();
+    batch.reset();
+    Normalizer unused(batch.layout().nin);  // no statistics, no normalisation, no noise
+    Rng no_noise;
     int running = maxsteps > 0 ? n : 0;
     while (running > 0) {
-        nets.updateActive(active.data());
+        batch.step(params, 0, obs.data(), act.data(), active.data(), unused, no_noise);
         for (int g = 0; g < lanes.groups(); ++g) {
             v4d force = {0.0, 0.0, 0.0, 0.0};
             bool any = false;
@@ -206,13 +203,13 @@ DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* 
             }
             if (!any) continue;
             StateOf<v4d> x = lanes.load(g);
-            for (int r = 0; r < M::rk4_steps_per_action; ++r) rk4<v4d>(x, force);
+            for (int r = 0; r < M::kRk4StepsPerAction; ++r) rk4<v4d>(x, force);
             for (int k = 0; k < 4; ++k) {
                 const int e = 4 * g + k;
                 if (e >= n || !active[e]) continue;
                 for (int j = 0; j < 6; ++j) s.x[j] = x[j][k];
                 s.done = failed(s.x);
-                DpoleTask::observe(s, &obs[static_cast<size_t>(M::ninputs) * e]);
+                model.observe(s, &obs[static_cast<size_t>(M::kInputs) * e]);
                 out[e].total_reward += s.done ? 0.0 : 1.0;
                 ++out[e].steps;
                 if (e == n - 1) {
@@ -230,30 +227,45 @@ DPOLE_INLINE void lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* 
         }
     }
 }
-}  // namespace
 
 // The loop is compiled twice, as the network's step is: portable, and for AVX2 (four
 // lanes in one register), chosen as the network chooses; both give the same bits.
 #if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("avx2"))) static void lockstep_avx2(Evonet& nets, Rng& rng, int maxsteps,
-                                                          EpisodeResult* out, State& last,
-                                                          bool& last_done) {
-    lockstep(nets, rng, maxsteps, out, last, last_done);
+__attribute__((target("avx2"))) void lockstep_avx2(const DpoleModel& model, EvonetBatch& batch,
+                                                   const double* params, Rng& rng, int maxsteps,
+                                                   EpisodeResult* out, State& last, bool& last_done) {
+    lockstep(model, batch, params, rng, maxsteps, out, last, last_done);
 }
 #endif
+void lockstep_portable(const DpoleModel& model, EvonetBatch& batch, const double* params, Rng& rng,
+                       int maxsteps, EpisodeResult* out, State& last, bool& last_done) {
+    lockstep(model, batch, params, rng, maxsteps, out, last, last_done);
+}
+}  // namespace
 
-void run_dpole_lockstep(Evonet& nets, Rng& rng, int maxsteps, EpisodeResult* out,
-                        State& last, bool& last_done) {
+void Dpole::run_episodes(Evonet& net, int n, int maxsteps, EpisodeResult* out) {
+    if (net.nnetworks() != 1 || net.hasActionNoise() || net.normalizes()) {
+        Task::run_episodes(net, n, maxsteps, out);
+        return;
+    }
+    if (!net.genotype() || !buf_.obs)
+        throw std::logic_error("run_episodes: the network's genotype and the task's buffers must be registered");
+    if (!batch_ || batch_->size() != n || &batch_->layout() != net.layout().get())
+        batch_ = std::make_unique<EvonetBatch>(net.layout(), n);
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (nets.usesAvx2()) return lockstep_avx2(nets, rng, maxsteps, out, last, last_done);
+    if (batch_->uses_avx2())
+        lockstep_avx2(model_, *batch_, net.genotype(), state_.rng, maxsteps, out, state_.x, state_.done);
+    else
 #endif
-    lockstep(nets, rng, maxsteps, out, last, last_done);
+        lockstep_portable(model_, *batch_, net.genotype(), state_.rng, maxsteps, out, state_.x, state_.done);
+    if (buf_.obs) model_.observe(state_, buf_.obs);
+    if (buf_.done) *buf_.done = state_.done ? 1 : 0;
 }
 
-bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {
+bool DpoleModel::render(const DpoleState& s, double* out, int capacity_doubles) const {
     const double cx = kCentreX + kPixelsPerMetre * s.x[0];
-    const double left = kCentreX - kPixelsPerMetre * M::track_limit;
-    const double right = kCentreX + kPixelsPerMetre * M::track_limit;
+    const double left = kCentreX - kPixelsPerMetre * M::kTrackLimit;
+    const double right = kCentreX + kPixelsPerMetre * M::kTrackLimit;
     const double top = kTrackY + kWheelRadius + kCartHeight;
     RecordWriter w(out, capacity_doubles);
     // track and its two end stops (grey, black)
@@ -268,7 +280,7 @@ bool DpoleTask::render(const DpoleState& s, double* out, int capacity_doubles) {
     const double colours[2][3] = {{0.8, 0.1, 0.1}, {0.1, 0.6, 0.1}};
     for (int i = 0; i < 2; ++i) {
         const double th = s.x[2 + 2 * i];
-        const double len = 2.0 * M::pole_half_length[i] * kPixelsPerMetre;
+        const double len = 2.0 * M::kPoleHalfLength[i] * kPixelsPerMetre;
         w.put(2, cx, top, cx + len * std::sin(th), top + len * std::cos(th),
               colours[i][0], colours[i][1], colours[i][2]);
     }

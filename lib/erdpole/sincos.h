@@ -24,7 +24,7 @@ typedef double v4d __attribute__((vector_size(32)));
 // accurate to 2 ulp and take about half the time of the libm calls. T is double or v4d:
 // one expression for both, so a lane gives the bits of the scalar call.
 template <class T>
-SINCOS_INLINE void sinCosPoly(T x, T& s, T& c) {
+SINCOS_INLINE void sin_cos_poly(T x, T& s, T& c) {
     constexpr double s0 = -1.0 / 6, s1 = 1.0 / 120, s2 = -1.0 / 5040, s3 = 1.0 / 362880,
                      s4 = -1.0 / 39916800, s5 = 1.0 / 6227020800.0, s6 = -1.0 / 1307674368000.0,
                      s7 = 1.0 / 355687428096000.0;
@@ -40,19 +40,19 @@ SINCOS_INLINE void sinCosPoly(T x, T& s, T& c) {
 }
 
 // Larger angles (poles that already fell) use the library.
-SINCOS_INLINE void sinCos(double x, double& s, double& c) {
+SINCOS_INLINE void sin_cos(double x, double& s, double& c) {
     if (!(std::fabs(x) <= 1.0)) {
         s = std::sin(x);
         c = std::cos(x);
         return;
     }
-    sinCosPoly(x, s, c);
+    sin_cos_poly(x, s, c);
 }
 
 typedef long long v4l __attribute__((vector_size(32)));
 
-SINCOS_INLINE void sinCos(v4d x, v4d& s, v4d& c) {
-    sinCosPoly(x, s, c);
+SINCOS_INLINE void sin_cos(v4d x, v4d& s, v4d& c) {
+    sin_cos_poly(x, s, c);
     const v4l inside = (x <= 1.0) & (x >= -1.0);  // false for NaN, as !(|x| <= 1) is true
     if ((inside[0] & inside[1] & inside[2] & inside[3]) != 0) return;  // the usual case
     for (int k = 0; k < 4; ++k)

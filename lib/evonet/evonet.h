@@ -1,40 +1,64 @@
-// Evonet: one or more neural-network policies of identical topology, updated step by step.
-// The task modules and the guide's code call its public methods; the private layout may change.
+// Evonet: one or more neural-network policies of one layout, updated step by step.
+//
+// A network is split three ways: its layout (EvonetLayout, evonet_layout.h: sizes,
+// connectivity, activation functions; read-only and shared), its parameters (one slice of
+// a genotype vector, owned by the caller) and its state in an episode (activations and
+// LSTM cells). EvonetBatch steps K networks of one layout, each with its own state and
+// its own parameters or one shared set, in one call; Evonet is the reference API's object
+// (PyEvonet), a batch of `nnetworks` networks with the caller's buffers registered.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "evonet_layout.h"
 #include "rng.h"
 
 namespace evo {
 
-// A network described by named fields, in the manner of Box2D's definitions: set the
-// fields that differ from the defaults, then construct Evonet(def). The fields are the
-// reference constructor's 20 arguments; the defaults are those of an experiment's
-// [POLICY] section (a feed-forward tanh network of 50 hidden units, no biases), except
-// ninputs and noutputs, which have none and must be set (>= 1).
-struct EvonetDef {
-    int nnetworks = 1;       // networks updated together (one per robot)
-    int heterogeneous = 0;   // 1: every network has its own parameters
-    int ninputs = 0;         // per network
-    int nhiddens = 50;       // per network, all hidden layers together
-    int noutputs = 0;        // actions per network
-    int nlayers = 1;         // hidden layers (feed-forward only)
-    int nhiddens2 = 0;       // ignored, as in the reference
-    int bias = 0;            // 1: hidden and output units have biases
-    int netType = 0;         // 0 feed-forward, 1 recurrent, 2 fully recurrent, 3 LSTM
-    int actFunct = 2;        // hidden: 0 copy, 1 logistic, 2 tanh, 3 linear, 4 binary
-    int outType = 2;         // outputs, the same codes
-    int wInit = 0;           // 0 Xavier, 1 normalised rows, 2 uniform(-wrange, wrange)
-    int clip = 0;            // 1: clip inputs to [-5, 5]
-    int normalize = 0;       // 1: normalise inputs by running statistics
-    int randAct = 0;         // action noise: 0 none, 1 Gaussian * randActR, 2 evolvable std
-    double randActR = 0.01;
-    double wrange = 1.0;
-    int nbins = 1;           // output neurons per action (argmax decoding when > 1)
-    double low = -1.0;       // action range (linear outputs are not clipped to it)
-    double high = 1.0;
+// Observation statistics and normalisation, shared by the networks that use them:
+// running sums of the raw inputs while the phase is on, and the mean and standard
+// deviation the inputs are normalised with.
+struct Normalizer {
+    int phase = 0;
+    double count = 0.0;
+    std::vector<double> sum, sumsq, mean, std;
+
+    explicit Normalizer(int ninputs = 0);
+    void reset();                    // the small priors: sumsq = count = 0.01
+    void update();                   // mean and std from the sums
+};
+
+// K networks of one layout with their states (activations, LSTM cells), stepped together.
+class EvonetBatch {
+public:
+    EvonetBatch(std::shared_ptr<const EvonetLayout> layout, int k);
+
+    const EvonetLayout& layout() const { return *layout_; }
+    int size() const { return k_; }
+    // Network n reads params + n * stride (stride 0: they share one set), its inputs at
+    // inputs + n * nin (normalised and clipped there, in place, as the layout says) and
+    // writes its actions at outputs + n * nact; those with active[n] == 0 keep their
+    // state and outputs (active may be null: all step). Action noise is drawn from
+    // `noise` in network order; the statistics gather into `norm` while its phase is on.
+    void step(const double* params, long stride, float* inputs, float* outputs,
+              const uint8_t* active, Normalizer& norm, Rng& noise);
+    void reset();                    // every state to zero (the start of an episode)
+    void reset(int n);               // network n's state only
+    // network n's activations: inputs, hiddens, output neurons (layout().nneur values)
+    double* activations(int n) { return act_ + static_cast<long>(n) * layout_->nneur; }
+    // Keep the activations in the caller's buffer (k * nneur doubles; null: our own).
+    void use_activations(double* act);
+    // whether the step runs its AVX2 build (code that runs beside it may choose alike)
+    bool uses_avx2() const { return use_avx2_; }
+
+private:
+    std::shared_ptr<const EvonetLayout> layout_;
+    int k_;
+    double* act_;
+    std::vector<double> own_act_, cells_, scratch_;
+    bool use_avx2_;
 };
 
 class Evonet {
@@ -45,120 +69,76 @@ public:
            int nlayers, int nhiddens2, int bias, int netType, int actFunct, int outType,
            int wInit, int clip, int normalize, int randAct, double randActR, double wrange,
            int nbins, double low, double high);
-    // Not copyable: the object holds pointers into its own storage and caller buffers.
+    // Not copyable: the object holds pointers into caller buffers.
     Evonet(const Evonet&) = delete;
     Evonet& operator=(const Evonet&) = delete;
 
-    int computeParameters() const;
+    // The public methods keep the reference API's names, which PyEvonet mirrors.
+    int computeParameters() const { return heterogeneous_ ? layout_->nparams * nnetworks_ : layout_->nparams; }
 
     // Buffers owned by the caller (NumPy arrays); sizes are checked by the wrapper.
-    void setGenotype(double* params);      // nparams
-    void setInput(float* obs);             // ninputs * nnetworks
-    void setOutput(float* act);            // noutputs * nnetworks
-    void setNeuronact(double* act);        // (ninputs + nhiddens + noutputs*nbins) * nnetworks
-    void setNormalization(double* vec);    // 2 * ninputs
+    void setGenotype(double* params) { genotype_ = params; }      // nparams
+    void setInput(float* obs) { input_ = obs; }                   // ninputs * nnetworks
+    void setOutput(float* act) { output_ = act; }                 // noutputs * nnetworks
+    void setNeuronact(double* act) { batch_.use_activations(act); }  // nneurons * nnetworks
+    void setNormalization(double* vec) { normvec_ = vec; }        // 2 * ninputs
 
-    void seed(uint64_t s);
+    void seed(uint64_t s) { rng_.seed(s); }
     void initWeights();
-    void resetNet();
+    void resetNet() { batch_.reset(); }
     void updateNet();
     // updateNet for the networks n with active[n] != 0 only (nnetworks flags); the others
-    // keep their state and outputs. Episodes in lock-step mask the finished ones with it.
+    // keep their state and outputs.
     void updateActive(const uint8_t* active);
     // the definition's fields that lock-step episodes need to know (after the range fixes)
-    bool heterogeneous() const { return hetero_ != 0; }
-    bool hasActionNoise() const { return randAct_ != 0; }
-    bool normalizes() const { return normalize_ != 0; }
-    // whether the step runs its AVX2 build (code that runs beside it may choose alike)
-    bool usesAvx2() const { return useAvx2_; }
+    bool heterogeneous() const { return heterogeneous_; }
+    bool hasActionNoise() const { return layout_->rand_act != 0; }
+    bool normalizes() const { return layout_->normalize != 0; }
+    bool usesAvx2() const { return batch_.uses_avx2(); }
     // n networks like this one's (of one network) sharing its parameters
     EvonetDef definition(int n) const {
-        EvonetDef d = def_;
+        EvonetDef d = layout_->def;
         d.nnetworks = n;
         d.heterogeneous = 0;
         return d;
     }
+    // The layout, to step other networks of it (EvonetBatch), and the registered genotype.
+    std::shared_ptr<const EvonetLayout> layout() const { return layout_; }
+    const double* genotype() const { return genotype_; }
 
-    void normphase(int phase);
+    void normphase(int phase) { norm_.phase = phase == 1 ? 1 : 0; }
     void updateNormalizationVectors();
     void setNormalizationVectors();
-    void resetNormalizationVectors();
+    void resetNormalizationVectors() { norm_.reset(); }
     // Raw running statistics (per input: sum, sum of squares; one shared count), so a
     // checkpoint can save and restore them exactly.
     void getNormalizationStats(double* sum, double* sumsq, double* count) const;
     void setNormalizationStats(const double* sum, const double* sumsq, double count);
 
     // sizes, for the wrapper's buffer checks
-    int nnetworks() const;
-    int ninputs() const;         // per network
-    int noutputs() const;        // actions per network
-    int nneurons() const;        // per network: ninputs + nhiddens + noutputs*nbins
-
-    // Extra read-only accessors (not in the original interface).
-    int nhiddens() const;        // per network, all hidden layers together
-    int noutputNeurons() const;  // per network: noutputs * nbins
+    int nnetworks() const { return nnetworks_; }
+    int ninputs() const { return layout_->nin; }         // per network
+    int noutputs() const { return layout_->nact; }       // actions per network
+    int nneurons() const { return layout_->nneur; }      // per network: ninputs + nhiddens + noutputs*nbins
+    int nhiddens() const { return layout_->nhid; }       // per network, all hidden layers together
+    int noutputNeurons() const { return layout_->nout; } // per network: noutputs * nbins
     // One line such as "Network 4->10->2 fully recurrent with bias hidden:tanh output:linear
     // init:xavier"; the wrapper prints it, as the reference did on construction.
-    std::string description() const;
+    std::string description() const { return "Network " + layout_->description(nnetworks_, heterogeneous_); }
     // Range fixes applied to the constructor arguments, one per line (empty if none).
-    std::string warnings() const;
+    std::string warnings() const { return layout_->warnings; }
 
 private:
-    // Which update routine runs; the parameter layout follows from it (see evonet.cpp).
-    enum class Arch { FeedForward, Recurrent, FullyRecurrent, Lstm };
-
-    // configuration after the range fixes
-    int nnets_, hetero_, nin_, nhid_, nact_, nbins_, nout_, nneur_;
-    int bias_, actHid_, actOut_, outType_, wInit_, clip_, normalize_, randAct_;
-    Arch arch_;
-    double randActR_, wrange_, low_, high_;
-    std::vector<int> layers_;        // FF hidden layer sizes (one entry per layer, may be empty)
-    std::string warnings_;
-    EvonetDef def_;                  // as given to the constructor
-
-    // parameter layout of one network (offsets into its slice of the genotype)
-    int nsingle_;                    // parameters of one network
-    // A weight block: `rows` rows of `rowLen` contiguous weights (receiver-major). For the
-    // LSTM block a row is one gate of one receiver, so rows = 4 * nhid.
-    struct Block {
-        int offset, rows, rowLen;
-        double xavierStd;            // winit 0 standard deviation
-    };
-    std::vector<Block> blocks_;      // in genotype order (doc/evonet.md, parameter layout)
-    int offLogstd_;                  // first log-std (randAct 2)
-
-    // buffers registered by the caller
+    std::shared_ptr<const EvonetLayout> layout_;
+    int nnetworks_;
+    bool heterogeneous_;             // every network its own parameter slice
+    EvonetBatch batch_;              // the nnetworks states
     double* genotype_ = nullptr;
     float* input_ = nullptr;
     float* output_ = nullptr;
-    double* act_ = nullptr;          // registered neuronact buffer, or ownAct_ until one is given
     double* normvec_ = nullptr;
-    std::vector<double> ownAct_;
-    std::vector<double> cell_;       // LSTM cell states, nhid per network padded to 4
-    std::vector<double> net_;        // scratch net inputs of one network
-
-    // observation normalisation (shared by all networks)
-    int normphase_ = 0;
-    double count_;
-    std::vector<double> sum_, sumsq_, mean_, std_;
-
-    Rng rng_;                        // initial weights and action noise
-
-    // The step is compiled twice from the same source (evonet.cpp): a portable build and,
-    // on x86-64, one for AVX2 machines, chosen at construction; both give identical bits.
-    bool useAvx2_ = false;
-    void updateAll(const uint8_t* active);
-    int lstmPaddedUnits() const { return (nhid_ + 3) / 4 * 4; }
-    void updateAllPortable(const uint8_t* active);
-    void updateAllAvx2(const uint8_t* active);
-
-    void buildLayout();
-    void prepareInputs(float* x, double* a);
-    void updateFeedForward(const double* p, double* a);
-    void updateRecurrent(const double* p, double* a);
-    void updateFullyRecurrent(const double* p, double* a);
-    void updateLstm(const double* p, double* a, double* cell);
-    void writeActions(const double* p, const double* a, float* y);
+    Normalizer norm_;
+    Rng rng_;                        // initial weights and action noise (seed 0 until seed())
 };
 
 }  // namespace evo

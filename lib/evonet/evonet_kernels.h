@@ -35,12 +35,12 @@ EVO_INLINE void store4(double* p, v4d v) { std::memcpy(p, &v, sizeof v); }
 EVO_INLINE v4d splat(double a) { v4d v = {a, a, a, a}; return v; }
 EVO_INLINE v4d select(v4i mask, v4d a, v4d b) { return mask ? a : b; }  // lane-wise, a blend
 // The first n < 4 elements (the others 0), and the matching partial store.
-EVO_INLINE v4d loadPart(const double* p, int n) {
+EVO_INLINE v4d load_part(const double* p, int n) {
     v4d v = splat(0.0);
     for (int i = 0; i < n; ++i) v[i] = p[i];
     return v;
 }
-EVO_INLINE void storePart(double* p, v4d v, int n) {
+EVO_INLINE void store_part(double* p, v4d v, int n) {
     for (int i = 0; i < n; ++i) p[i] = v[i];
 }
 
@@ -76,7 +76,7 @@ EVO_INLINE v4d dot4(const double* w0, const double* w1, const double* w2, const 
 // W[r..r+m) . x for the group of m = min(4, rows - r) rows starting at row r (W row-major,
 // rows x cols). A last group of fewer than four rows repeats its first row in the unused
 // lanes, so all rows share dot4's order.
-EVO_INLINE v4d rowGroupDot(const double* w, int r, int m, int cols, const double* x) {
+EVO_INLINE v4d row_group_dot(const double* w, int r, int m, int cols, const double* x) {
     const double* w0 = w + static_cast<long>(r) * cols;
     const double* w1 = m > 1 ? w0 + cols : w0;
     const double* w2 = m > 2 ? w1 + cols : w0;
@@ -85,12 +85,12 @@ EVO_INLINE v4d rowGroupDot(const double* w, int r, int m, int cols, const double
 }
 
 // net[r] += W[r, :] . x for r < rows.
-EVO_INLINE void matvecAdd(const double* w, const double* x, int rows, int cols, double* net) {
+EVO_INLINE void matvec_add(const double* w, const double* x, int rows, int cols, double* net) {
     for (int r = 0; r < rows; r += 4) {
         const int m = rows - r < 4 ? rows - r : 4;
-        const v4d d = rowGroupDot(w, r, m, cols, x);
+        const v4d d = row_group_dot(w, r, m, cols, x);
         if (m == 4) store4(net + r, load4(net + r) + d);
-        else storePart(net + r, loadPart(net + r, m) + d, m);
+        else store_part(net + r, load_part(net + r, m) + d, m);
     }
 }
 
@@ -100,7 +100,7 @@ EVO_INLINE void matvecAdd(const double* w, const double* x, int rows, int cols, 
 // bits. Over [-40, 40] the result is within 4.2e-16 of exp (mean 7.6e-17). Arguments
 // are clamped to [-708, 708], where the result is still a normal double; beyond,
 // logistic and tanh give the same values to far below 1e-300.
-EVO_INLINE v4d expClamped(v4d x) {
+EVO_INLINE v4d exp_clamped(v4d x) {
     const v4d lo = splat(-708.0), hi = splat(708.0);
     const double kShift = 6755399441055744.0;          // 1.5 * 2^52
     x = x < lo ? lo : x;
@@ -120,11 +120,11 @@ EVO_INLINE v4d expClamped(v4d x) {
     return ((s0 + s1 * r4) + s2 * r8) * (v4d)bits;
 }
 
-EVO_INLINE v4d logistic(v4d a) { return 1.0 / (1.0 + expClamped(-a)); }
+EVO_INLINE v4d logistic(v4d a) { return 1.0 / (1.0 + exp_clamped(-a)); }
 
 // tanh written as in the original, (1 - e^-2a) / (1 + e^-2a), exactly +-1 beyond |a| > 10.
-EVO_INLINE v4d tanhRef(v4d a) {
-    const v4d e = expClamped(-2.0 * a);
+EVO_INLINE v4d tanh_ref(v4d a) {
+    const v4d e = exp_clamped(-2.0 * a);
     v4d t = (1.0 - e) / (1.0 + e);
     t = select((v4i)(a > 10.0), splat(1.0), t);
     return select((v4i)(a < -10.0), splat(-1.0), t);
@@ -132,40 +132,40 @@ EVO_INLINE v4d tanhRef(v4d a) {
 
 // The four gates of one LSTM unit, [forget, input, output, candidate] net inputs, to
 // [logistic(f + 1), logistic(i), logistic(o), tanh(c)] with one exp and one division:
-// the lanes compute exactly what logistic() and tanhRef() compute.
-EVO_INLINE v4d lstmGates(v4d g) {
+// the lanes compute exactly what logistic() and tanh_ref() compute.
+EVO_INLINE v4d lstm_gates(v4d g) {
     const v4d shift = {1.0, 0.0, 0.0, 0.0};
     const v4d scale = {-1.0, -1.0, -1.0, -2.0};
     const v4i isTanh = {0, 0, 0, -1};
     const v4d a = g + shift;
-    const v4d e = expClamped(a * scale);
+    const v4d e = exp_clamped(a * scale);
     v4d t = select(isTanh, 1.0 - e, splat(1.0)) / (1.0 + e);
     t = select(isTanh & (v4i)(a > 10.0), splat(1.0), t);
     return select(isTanh & (v4i)(a < -10.0), splat(-1.0), t);
 }
 
 inline double logistic(double a) { return logistic(splat(a))[0]; }
-inline double tanhRef(double a) { return tanhRef(splat(a))[0]; }
+inline double tanh_ref(double a) { return tanh_ref(splat(a))[0]; }
 
 // out[i] = f(in[i]) for i < n, four at a time; a last partial group is padded with 0.
 template <class F>
-EVO_INLINE void mapQuads(const double* in, double* out, int n, F f) {
+EVO_INLINE void map_quads(const double* in, double* out, int n, F f) {
     int i = 0;
     for (; i + 4 <= n; i += 4) store4(out + i, f(load4(in + i)));
-    if (i < n) storePart(out + i, f(loadPart(in + i, n - i)), n - i);
+    if (i < n) store_part(out + i, f(load_part(in + i, n - i)), n - i);
 }
 
 // out[r] = f(net[r]) for r < n; out may equal net.
 EVO_INLINE void activate(int code, const double* net, double* out, int n) {
     switch (code) {
     case kLogistic:
-        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) { return logistic(a); });
+        map_quads(net, out, n, [](v4d a) __attribute__((always_inline)) { return logistic(a); });
         break;
     case kTanh:
-        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) { return tanhRef(a); });
+        map_quads(net, out, n, [](v4d a) __attribute__((always_inline)) { return tanh_ref(a); });
         break;
     case kBinary:
-        mapQuads(net, out, n, [](v4d a) __attribute__((always_inline)) {
+        map_quads(net, out, n, [](v4d a) __attribute__((always_inline)) {
             return select((v4i)(a >= 0.5), splat(1.0), splat(-1.0));
         });
         break;
@@ -177,22 +177,22 @@ EVO_INLINE void activate(int code, const double* net, double* out, int n) {
 EVO_INLINE v4d activation(int code, v4d a) {
     switch (code) {
     case kLogistic: return logistic(a);
-    case kTanh: return tanhRef(a);
+    case kTanh: return tanh_ref(a);
     case kBinary: return select((v4i)(a >= 0.5), splat(1.0), splat(-1.0));
     default: return a;  // copy, linear
     }
 }
 
 // y[r] = f(bias[r] + W[r, :] . x) for r < rows (bias may be null: 0); the same numbers
-// as net = bias, matvecAdd, activate. y must not overlap x.
-EVO_INLINE void denseLayer(const double* w, const double* bias, const double* x, int rows,
+// as net = bias, matvec_add, activate. y must not overlap x.
+EVO_INLINE void dense_layer(const double* w, const double* bias, const double* x, int rows,
                            int cols, int code, double* y) {
     for (int r = 0; r < rows; r += 4) {
         const int m = rows - r < 4 ? rows - r : 4;
-        const v4d b = !bias ? splat(0.0) : m == 4 ? load4(bias + r) : loadPart(bias + r, m);
-        const v4d v = activation(code, b + rowGroupDot(w, r, m, cols, x));
+        const v4d b = !bias ? splat(0.0) : m == 4 ? load4(bias + r) : load_part(bias + r, m);
+        const v4d v = activation(code, b + row_group_dot(w, r, m, cols, x));
         if (m == 4) store4(y + r, v);
-        else storePart(y + r, v, m);
+        else store_part(y + r, v, m);
     }
 }
 

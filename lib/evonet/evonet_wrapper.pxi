@@ -127,8 +127,9 @@ cdef class PyEvonet:
 
     # ---- running -----------------------------------------------------------------
     def seed(self, s):
-        """Re-seed this object's random generator (weights and action noise)."""
-        self.cnet.seed(<uint64_t>(int(s) % (1 << 64)))
+        """Re-seed this object's random generator (weights and action noise): an integer
+        in [0, 2**64), as for the tasks."""
+        self.cnet.seed(checked_seed(s, "seed"))
 
     def initWeights(self):
         """Draw initial parameters into the registered genotype buffer."""

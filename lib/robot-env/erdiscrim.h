@@ -13,7 +13,7 @@
 #include "ir_model.h"
 #include "rng.h"
 #include "robot.h"
-#include "robot_task.h"
+#include "task.h"
 #include "scene.h"
 #include "task_options.h"
 #include "task_buffers.h"
@@ -66,7 +66,7 @@ struct ErDiscrimModel {
     bool render(const ErDiscrimState& s, double* dobj, int capacity_doubles) const;
 };
 
-class ErDiscrim : public RobotTask<ErDiscrimModel, ErDiscrimState> {
+class ErDiscrim : public Task<ErDiscrimModel, ErDiscrimState> {
 public:
     ErDiscrim() = default;
     void seed(uint64_t s) { state_.rng.seed(s); }

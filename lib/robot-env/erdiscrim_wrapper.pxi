@@ -1,8 +1,9 @@
 # ErDiscrimProblem, the ErDiscrim task class of the compiled core (evocore.pyx includes
 # this file; the module ErDiscrim re-exports it as PyErProblem, with DISCRIM_OPTIONS as
 # TASK_OPTIONS). The task follows the reference API (reset, step returning the reward,
-# render, seed, copyObs/copyAct/copyDone/copyDobj, ninputs, noutputs, low, high);
-# run_episode runs a whole episode in C++ with an evonet network. See doc/infrared.md.
+# render, seed, copyObs/copyAct/copyDone/copyDobj, ninputs, noutputs, low, high: the
+# shared base, task_wrapper.pxi); run_episode runs a whole episode in C++ with an evonet
+# network. See doc/infrared.md.
 
 cdef extern from "erdiscrim.h" namespace "evo":
     cdef cppclass ErDiscrimOptions(RobotTaskOptions):
@@ -15,24 +16,10 @@ cdef extern from "erdiscrim.h" namespace "evo":
         vector[Robot] robots
         Object cylinder
     cdef cppclass ErDiscrim:
-        ErDiscrim()
         ErDiscrimModel& model()
         ErDiscrimOptions& options()
         ErDiscrimState& state()
-        void seed(uint64_t)
-        TaskBuffers& buffers()
-        void reset()
-        double step()
-        cbool done()
-        int render_records_needed()
-        cbool render(double*, int)
-        void observe()
         void restart()
-
-cdef extern from "erdiscrim.h":
-    int kDiscrimInputs "evo::ErDiscrim::kInputs"
-    int kDiscrimOutputs "evo::ErDiscrim::kOutputs"
-    int kDiscrimRobots "evo::ErDiscrim::kRobots"
 
 
 # ErDiscrim's [TASK] options (name: type, default, meaning); each is an attribute of
@@ -47,7 +34,15 @@ DISCRIM_OPTIONS = {
 cdef class ErDiscrimProblem(_RobotTaskBase):
     """One independent ErDiscrim task (its own description, episode state and random
     numbers; seed 0 until seed() is called). Its TASK_OPTIONS are attributes."""
-    cdef ErDiscrim task
+    cdef ErDiscrim* task
+
+    def __cinit__(self):
+        cdef TaskHandleOf[ErDiscrim]* handle = new TaskHandleOf[ErDiscrim]()
+        self.task = &handle.task
+        self._hold(handle)
+
+    cdef RobotTaskOptions* _options(self) noexcept:
+        return &self.task.options()
 
     @property
     def ir_noise(self):
@@ -70,58 +65,6 @@ cdef class ErDiscrimProblem(_RobotTaskBase):
     def observation_bounds(self):
         """(low, high) that every observation keeps with the current options."""
         return self.task.model().observation_low(), self.task.model().observation_high()
-
-    cdef RobotTaskOptions* _options(self) noexcept:
-        return &self.task.options()
-
-    def __cinit__(self):
-        self._buf = &self.task.buffers()
-        self._ninputs, self._noutputs, self._nrobots = kDiscrimInputs, kDiscrimOutputs, kDiscrimRobots
-        self._records = self.task.render_records_needed()
-
-    cdef int _done_flag(self):
-        return self.task.done()
-
-    def seed(self, s):
-        self.task.seed(self._seed_value(s))
-
-    def reset(self):
-        """New cylinder and robot positions; writes the first observation."""
-        self._require_buffers()
-        self.task.reset()
-
-    def step(self):
-        """Reads the actions, moves the robot, writes observation and done; returns the reward."""
-        self._require_buffers()
-        return self.task.step()
-
-    def run_episode(self, netobj, int maxsteps):
-        """A whole episode in C++, without the GIL: reset, resetNet, then up to maxsteps
-        of updateNet and step until done. The same numbers as the per-step Python loop,
-        to the last bit. Returns (total_reward, steps)."""
-        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
-        keep_alive = self._kept_alive(pn)
-        cdef EpisodeResult r
-        with nogil:
-            r = run_episode[ErDiscrim](pn.cnet[0], self.task, maxsteps)
-        del keep_alive
-        return r.total_reward, r.steps
-
-    def run_episodes(self, netobj, int n, int maxsteps):
-        """n episodes one after the other in one call without the GIL, as n calls of
-        run_episode would run them: a list of (total_reward, steps)."""
-        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
-        cdef vector[EpisodeResult] results = vector[EpisodeResult](self._episodes_count(n))
-        keep_alive = self._kept_alive(pn)
-        with nogil:
-            run_episodes[ErDiscrim](pn.cnet[0], self.task, n, maxsteps, results.data())
-        del keep_alive
-        return _episode_list(results)
-
-    def render(self):
-        """Fills the display buffer (1 px per mm)."""
-        self._require_dobj()
-        self.task.render(self._dobj_ptr, self._dobj_len)
 
     def pose(self):
         """(x, y, theta) of the robot."""

@@ -10,7 +10,7 @@
 
 #include "ir_model.h"
 #include "robot.h"
-#include "robot_task.h"
+#include "task.h"
 #include "scene.h"
 #include "task_options.h"
 #include "task_buffers.h"
@@ -51,9 +51,9 @@ private:
     void observe_robot(const ErPredpreyState& s, int i, float* out) const;
 };
 
-class ErPredprey : public RobotTask<ErPredpreyModel, ErPredpreyState> {
+class ErPredprey : public Task<ErPredpreyModel, ErPredpreyState> {
 public:
-    explicit ErPredprey(int steps = 1000) : RobotTask(steps) {}
+    explicit ErPredprey(int steps = 1000) : Task(steps) {}
     void seed(uint64_t) {}  // the task has no randomness: reset is deterministic
     int steps() const { return model_.steps; }
     void set_steps(int n) { model_.steps = n; }

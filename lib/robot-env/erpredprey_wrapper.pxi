@@ -7,26 +7,12 @@ cdef extern from "erpredprey.h" namespace "evo":
     cdef cppclass ErPredpreyState:
         vector[Robot] robots
     cdef cppclass ErPredprey:
-        ErPredprey(int)
         RobotTaskOptions& options()
         ErPredpreyState& state()
-        void seed(uint64_t)
-        TaskBuffers& buffers()
         int steps()
         void set_steps(int)
-        void reset()
-        double step()
-        cbool done()
         int time()
-        int render_records_needed()
-        cbool render(double*, int)
-        void observe()
         void restart()
-
-cdef extern from "erpredprey.h":
-    int kPredpreyInputs "evo::ErPredprey::kInputs"
-    int kPredpreyOutputs "evo::ErPredprey::kOutputs"
-    int kPredpreyRobots "evo::ErPredprey::kRobots"
 
 
 # ErPredprey's [TASK] options are those of every robot task; each is an attribute of
@@ -35,24 +21,20 @@ PREDPREY_OPTIONS = dict(ROBOT_TASK_OPTIONS)
 
 
 cdef class ErPredpreyProblem(_RobotTaskBase):
-    """One independent predator-prey task. Its reset is deterministic (no randomness).
-    Its TASK_OPTIONS are attributes."""
+    """One independent predator-prey task. Its reset is deterministic (no randomness):
+    seed() is accepted and changes nothing. Its TASK_OPTIONS are attributes."""
     cdef ErPredprey* task
 
-    cdef RobotTaskOptions* _options(self) noexcept:
-        return &self.task.options()
-
     def __cinit__(self, maxsteps=1000):
-        self.task = new ErPredprey(1000)
-        self._buf = &self.task.buffers()
-        self._ninputs, self._noutputs, self._nrobots = kPredpreyInputs, kPredpreyOutputs, kPredpreyRobots
-        self._records = self.task.render_records_needed()
+        cdef TaskHandleOf[ErPredprey]* handle = new TaskHandleOf[ErPredprey](1000)
+        self.task = &handle.task
+        self._hold(handle)
 
     def __init__(self, maxsteps=1000):
         self.maxsteps = maxsteps
 
-    def __dealloc__(self):
-        del self.task
+    cdef RobotTaskOptions* _options(self) noexcept:
+        return &self.task.options()
 
     @property
     def maxsteps(self):
@@ -73,51 +55,6 @@ cdef class ErPredpreyProblem(_RobotTaskBase):
     @steps.setter
     def steps(self, value):
         self.maxsteps = value
-
-    cdef int _done_flag(self):
-        return self.task.done()
-
-    def seed(self, s):
-        """Accepted for API compatibility; the task uses no random numbers."""
-        self.task.seed(self._seed_value(s))
-
-    def reset(self):
-        self._require_buffers()
-        self.task.reset()
-
-    def step(self):
-        """Moves predator then prey; returns 1 - t/maxsteps on a catch, else 0. Done is
-        set by a catch only: the caller stops the episode at maxsteps."""
-        self._require_buffers()
-        return self.task.step()
-
-    def run_episode(self, netobj, int maxsteps):
-        """A whole episode in C++, without the GIL: reset, resetNet, then up to maxsteps
-        of updateNet and step until done. The same numbers as the per-step Python loop,
-        to the last bit. Returns (total_reward, steps)."""
-        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
-        keep_alive = self._kept_alive(pn)
-        cdef EpisodeResult r
-        with nogil:
-            r = run_episode[ErPredprey](pn.cnet[0], self.task[0], maxsteps)
-        del keep_alive
-        return r.total_reward, r.steps
-
-    def run_episodes(self, netobj, int n, int maxsteps):
-        """n episodes one after the other in one call without the GIL, as n calls of
-        run_episode would run them: a list of (total_reward, steps)."""
-        cdef PyEvonet pn = self._episode_net(netobj, maxsteps)
-        cdef vector[EpisodeResult] results = vector[EpisodeResult](self._episodes_count(n))
-        keep_alive = self._kept_alive(pn)
-        with nogil:
-            run_episodes[ErPredprey](pn.cnet[0], self.task[0], n, maxsteps, results.data())
-        del keep_alive
-        return _episode_list(results)
-
-    def render(self):
-        """Fills the display buffer (0.12 px per mm)."""
-        self._require_dobj()
-        self.task.render(self._dobj_ptr, self._dobj_len)
 
     @property
     def time(self):

@@ -2,13 +2,13 @@
 """es.py training on the shipped xdpole and xdiscrim settings, this checkout against
 others, side by side: the measure of a speed change as users feel it.
 
-    python3 tests/bench/bench_training.py OTHER [OTHER ...] [--msteps N] [--rounds R]
+    python3 tests/bench/bench_training.py PYTHON [PYTHON ...] [--msteps N] [--rounds R]
 
-Each OTHER is a checkout whose extensions are built in place (for instance
-`git archive 5ae5641 | tar -x -C /tmp/base && cd /tmp/base && python3 setup.py
-build_ext --inplace`); it runs with PYTHONPATH=OTHER:OTHER/lib, this checkout as
-installed. Every variant trains seed 1 with one worker for N million steps (default 20),
-`rounds` times (default 3), interleaved so that the machine's drift hits all alike. The
+Each PYTHON is the interpreter of another installation of evorobotpy (for instance a
+venv where the commit to compare with is installed by pip), which runs `PYTHON -m
+evorobotpy` (es.py); this checkout runs as installed here. Every variant trains seed 1
+with one worker for N million steps (default 20), `rounds` times (default 3),
+interleaved so that the machine's drift hits all alike. The
 time is the CPU time of the es.py process (user + system), so other programs on the
 machine inflate it little; prints each variant's median and its ratio to this checkout's
 (above 1: this checkout is faster).
@@ -34,15 +34,13 @@ def cpu_seconds(command, cwd, env):
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def run(tree, folder, ini):
+def run(python, folder, ini):
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    if tree is not None:
-        env["PYTHONPATH"] = os.pathsep.join([tree, os.path.join(tree, "lib")])
     for name in os.listdir(folder):
         if "S1" in name:
             os.remove(os.path.join(folder, name))
-    es = os.path.join(tree or ROOT, "bin", "es.py")
-    return cpu_seconds([sys.executable, es, "-f", ini, "-s", "1", "-w", "1"], folder, env)
+    command = [sys.executable, os.path.join(ROOT, "bin", "es.py")] if python is None else [python, "-m", "evorobotpy"]
+    return cpu_seconds(command + ["-f", ini, "-s", "1", "-w", "1"], folder, env)
 
 
 def main():
@@ -51,7 +49,7 @@ def main():
     parser.add_argument("--msteps", default="20")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
-    variants = [("this checkout", None)] + [(os.path.abspath(t), os.path.abspath(t)) for t in args.others]
+    variants = [("this checkout", None)] + [(p, p) for p in args.others]
     for setting, ini in SETTINGS:
         with tempfile.TemporaryDirectory() as folder:
             with open(os.path.join(ROOT, setting, ini)) as f:

@@ -55,16 +55,15 @@ int main(int argc, char** argv) {
     std::vector<evo::EpisodeResult> want(n);
     for (int e = 0; e < n; ++e) want[e] = evo::run_episode(one, task, 1000);
 
-    // in lock-step
-    evo::Evonet many(one.definition(n));
-    many.setGenotype(genotype.data());
+    // in lock-step: Dpole::run_episodes steps n states of the network together
     evo::Dpole lock(seed);
     lock.buffers().obs = obs.data();
+    lock.buffers().act = act.data();
     lock.buffers().done = &done;
     std::vector<evo::EpisodeResult> got(n);
-    lock.run_lockstep(many, 1000, got.data());
+    lock.run_episodes(one, n, 1000, got.data());
 
-    std::printf("avx2 %d\n", many.usesAvx2() ? 1 : 0);
+    std::printf("avx2 %d\n", one.usesAvx2() ? 1 : 0);
     int failures = 0;
     for (int e = 0; e < n; ++e)
         if (got[e].total_reward != want[e].total_reward || got[e].steps != want[e].steps) {

@@ -1,22 +1,28 @@
-// The reference-API object of a robot task: its description (Model, read-only during an
-// episode), one episode's State and the buffers it shares with a network. reset, step,
-// observe and render forward to the model, which keeps the task's rules.
+// The shape every task has: its description (Model: the rules and constants, read-only
+// during an episode, shareable), one episode's State and the buffers it shares with a
+// network. reset, step, observe and render forward to the model, which keeps the task's
+// rules; run_episodes (episode.h) plays a candidate's episodes with a network, and a task
+// may replace it (ErDpole runs them in lock-step). The Python wrappers hold every task
+// through a TaskHandle (task_handle.h).
 #pragma once
+#include "episode.h"
 #include "task_buffers.h"
 
 namespace evo {
 
 template <class Model, class State>
-class RobotTask {
+class Task {
 public:
     static constexpr int kInputs = Model::kInputs, kOutputs = Model::kOutputs,
                          kRobots = Model::kRobots;
 
     template <class... ModelArgs>
-    explicit RobotTask(ModelArgs... args) : model_(args...), state_(model_.new_state()) {}
+    explicit Task(ModelArgs... args) : model_(args...), state_(model_.new_state()) {}
     Model& model() { return model_; }
+    const Model& model() const { return model_; }
     auto& options() { return model_.options; }
     State& state() { return state_; }
+    const State& state() const { return state_; }
     TaskBuffers& buffers() { return buf_; }
 
     void reset() {
@@ -39,6 +45,10 @@ public:
     int render_records_needed() const { return model_.render_records_needed(); }
     bool render(double* dobj, int capacity_doubles) const {
         return model_.render(state_, dobj, capacity_doubles);
+    }
+    // n episodes one after the other (a task that can do better hides this one)
+    void run_episodes(Evonet& net, int n, int maxsteps, EpisodeResult* out) {
+        evo::run_episodes(net, *this, n, maxsteps, out);
     }
 
 protected:

@@ -1,4 +1,3 @@
-# distutils: language = c++
 """ErDpole: balance two poles of different lengths on a cart (non-Markovian).
 
 Observation (3 float32): cart position / 4.8, pole angles / 0.52 (no velocities).
@@ -16,9 +15,10 @@ with 0 until seed(), and a NaN state counts as failure.
 Each PyErProblem owns its state, random generator and buffers; instances are independent,
 and run_episode releases the GIL, so tasks can be evaluated in parallel threads.
 
-The class lives in the compiled core (evocore); this module is its reference name.
+The class lives in the compiled core (evocore); this plain module is its reference name.
 """
-from evocore import ErDpoleProblem as PyErProblem, _dpole_sin_cos as _sin_cos
+from evocore import ErDpoleProblem as PyErProblem
+from evocore import _dpole_sin_cos as _sin_cos  # noqa: F401 (the tests check the task's sin/cos)
 from evocore import DPOLE_NINPUTS as NINPUTS, DPOLE_NOUTPUTS as NOUTPUTS, DPOLE_NROBOTS as NROBOTS
 from evocore import DPOLE_RENDER_DOUBLES as RENDER_DOUBLES
 

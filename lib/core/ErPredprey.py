@@ -1,4 +1,3 @@
-# distutils: language = c++
 """ErPredprey: a predator MarXbot (robot 0) must catch a faster prey MarXbot (robot 1).
 
 `PyErProblem(maxsteps=1000)` follows the reference task API; the episode length is the
@@ -6,7 +5,7 @@
 from files). `run_episode` runs a whole episode in C++ with an evonet network.
 TASK_OPTIONS lists the [TASK] options (name: type, default, meaning).
 
-The classes live in the compiled core (evocore); this module is their reference name.
+The classes live in the compiled core (evocore); this plain module is their reference name.
 """
 from evocore import ErPredpreyProblem as PyErProblem, PREDPREY_OPTIONS as TASK_OPTIONS
 from evocore import IR_ROWS, IR_SENSING, RobotWorld, ir_reading, ir_response, ir_table

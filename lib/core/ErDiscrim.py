@@ -1,4 +1,3 @@
-# distutils: language = c++
 """ErDiscrim: a Khepera must find a small cylinder in a walled arena and stay near it.
 
 `PyErProblem` follows the reference task API (reset, step returning the reward, render,
@@ -6,7 +5,7 @@ seed, copyObs/copyAct/copyDone/copyDobj, ninputs, noutputs, low, high); `run_epi
 runs a whole episode in C++ with an evonet network. See doc/infrared.md for the sensors.
 TASK_OPTIONS lists the [TASK] options (name: type, default, meaning).
 
-The classes live in the compiled core (evocore); this module is their reference name.
+The classes live in the compiled core (evocore); this plain module is their reference name.
 """
 from evocore import ErDiscrimProblem as PyErProblem, DISCRIM_OPTIONS as TASK_OPTIONS
 from evocore import IR_ROWS, IR_SENSING, RobotWorld, ir_reading, ir_response, ir_table

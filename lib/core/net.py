@@ -1,4 +1,3 @@
-# distutils: language = c++
 """Python module `net`: the evorobotpy neural-network policies (class PyEvonet).
 
 The network reads and writes NumPy arrays owned by the caller through raw pointers:
@@ -9,7 +8,7 @@ and a reference to it is kept here so it stays alive while C++ points into it.
 PyEvonet takes the reference's 20 positional arguments or keyword arguments over
 NETWORK_DEFAULTS (the fields of the C++ definition evo::EvonetDef and their defaults).
 
-The class lives in the compiled core (evocore); this module is its reference name.
+The class lives in the compiled core (evocore); this plain module is its reference name.
 """
 from evocore import NETWORK_DEFAULTS, PyEvonet
 
