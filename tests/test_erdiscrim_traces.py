@@ -58,3 +58,20 @@ def test_episode_follows_the_original_step_by_step(replay, episode):
         if policy.done[0]:
             break
     assert total == trace["fitness"][episode] and len(steps) == trace["steps"][episode]
+
+
+def test_the_originals_robot_scores_as_in_the_original_over_5000_episodes():
+    """With the task's usual infrared noise (robot-S4.ini without its ir_noise = 0) the
+    original scores 340.8 +- 1.8 with this robot over 5000 episodes (its README); here
+    343.83 +- 1.79 (seeds of es.py -s 1 -t), within 2% and two standard errors."""
+    from evorobotpy import config, problems
+    settings = config.load(os.path.join(TRACES, "robot-S4.ini"))
+    policy = problems.make_policy(settings)
+    policy.env.ir_noise = 0.03
+    policy.load_genotype(np.load(os.path.join(TRACES, "robot-S4.npy")))
+    policy.seed_episodes(100001)
+    returns = np.array([total for total, _ in policy.env.run_episodes(policy.net, 5000, policy.maxsteps)])
+    mean, se = returns.mean(), returns.std(ddof=1) / np.sqrt(returns.size)
+    assert abs(mean - 340.8) <= 0.02 * 340.8
+    assert abs(mean - 340.8) <= 2 * np.hypot(se, 1.8)
+    assert round(mean, 2) == 343.83
