@@ -23,10 +23,7 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     *[("xpendulum", "pendulum.ini", seed, None) for seed in range(1, 11)],
     ("xbalancebot", "balancebot.ini", 1, None),
     ("xdpole", "ErDpole.ini", 1, None),
-    # evolved when the sensors read the fitted model, on which they replay their S<seed>.fit
-    # (infrared = model); they replay at these on the measured tables (xdiscrim/README)
-    *[("xdiscrim", "ErDiscrim.ini", seed, replay) for seed, replay in zip(range(1, 11), (
-        390.25, 423.35, 166.25, 258.20, 441.90, 172.25, 392.95, 429.10, 155.55, 305.50))],
+    *[("xdiscrim", "ErDiscrim.ini", seed, None) for seed in range(1, 11)],
     ("xhopper", "hopper.ini", 1, None),
     ("xhalfcheetah", "halfcheetah.ini", 1, None),
     ("xant", "ant.ini", 2, None),
@@ -81,6 +78,7 @@ ORIGINAL_LEVEL = {
     "xwalker": ("walker.ini", 630, 2),
     "xhumanoid/linear": ("../humanoid-linear.ini", 1500, 1),   # no hidden layer (xhumanoid/README)
     "xdpole": ("ErDpole.ini", 680, 1),
+    "xdiscrim": ("ErDiscrim.ini", 340, 3),     # the original's robot S4: 340.8 over 5000 episodes
     "xpendulum": ("pendulum.ini", -160, 5),
     "xacrobot": ("acrobot.ini", -90, 5),
 }
