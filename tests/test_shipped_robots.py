@@ -80,6 +80,7 @@ ORIGINAL_LEVEL = {
     "xwalker": ("walker.ini", 630, 2),
     "xhumanoid/linear": ("../humanoid-linear.ini", 1500, 1),   # no hidden layer (xhumanoid/README)
     "xdpole": ("ErDpole.ini", 680, 1),
+    "xdiscrim": ("ErDiscrim.ini", 340, 3),     # the original's robot S4: 340.8 over 5000 episodes
     "xpendulum": ("pendulum.ini", -160, 5),
     "xacrobot": ("acrobot.ini", -90, 5),
 }
