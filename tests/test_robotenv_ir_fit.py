@@ -10,9 +10,8 @@ import os
 import numpy as np
 import pytest
 
-from ErDiscrim import ir_reading
-
 from conftest import SHARED_DATA
+from ErDiscrim import ir_reading
 
 DATA = os.path.join(SHARED_DATA, "ir-samples") if os.path.isdir(os.path.join(SHARED_DATA, "ir-samples")) else None
 

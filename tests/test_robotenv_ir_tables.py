@@ -9,6 +9,7 @@ the C++ code.
 """
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,7 +25,7 @@ TABLE_FILES = {("khepera", "wall"): "khepera-wall", ("khepera", "cylinder"): "kh
 
 
 def read_sample(path):
-    toks = open(path).read().split()
+    toks = Path(path).read_text().split()
     ns, na, nd, initdist, interval = (int(t) for t in toks[:5])
     values, i = [], 5
     for d in range(nd):

@@ -7,8 +7,16 @@ TASK_OPTIONS lists the [TASK] options (name: type, default, meaning).
 
 The classes live in the compiled core (evocore); this plain module is their reference name.
 """
-from evocore import ErDiscrimProblem as PyErProblem, DISCRIM_OPTIONS as TASK_OPTIONS
-from evocore import IR_ROWS, IR_SENSING, RobotWorld, ir_reading, ir_response, ir_table
+from evocore import (
+    DISCRIM_OPTIONS as TASK_OPTIONS,
+    IR_ROWS,
+    IR_SENSING,
+    ErDiscrimProblem as PyErProblem,
+    RobotWorld,
+    ir_reading,
+    ir_response,
+    ir_table,
+)
 
 __all__ = ["PyErProblem", "TASK_OPTIONS", "IR_ROWS", "IR_SENSING", "RobotWorld", "ir_reading", "ir_response",
            "ir_table"]

@@ -17,9 +17,13 @@ and run_episode releases the GIL, so tasks can be evaluated in parallel threads.
 
 The class lives in the compiled core (evocore); this plain module is its reference name.
 """
-from evocore import ErDpoleProblem as PyErProblem
-from evocore import _dpole_sin_cos as _sin_cos  # noqa: F401 (the tests check the task's sin/cos)
-from evocore import DPOLE_NINPUTS as NINPUTS, DPOLE_NOUTPUTS as NOUTPUTS, DPOLE_NROBOTS as NROBOTS
-from evocore import DPOLE_RENDER_DOUBLES as RENDER_DOUBLES
+from evocore import (
+    DPOLE_NINPUTS as NINPUTS,
+    DPOLE_NOUTPUTS as NOUTPUTS,
+    DPOLE_NROBOTS as NROBOTS,
+    DPOLE_RENDER_DOUBLES as RENDER_DOUBLES,
+    ErDpoleProblem as PyErProblem,
+    _dpole_sin_cos as _sin_cos,  # noqa: F401 (the tests check the task's sin/cos)
+)
 
 __all__ = ["PyErProblem", "NINPUTS", "NOUTPUTS", "NROBOTS", "RENDER_DOUBLES"]

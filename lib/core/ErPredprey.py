@@ -7,8 +7,16 @@ TASK_OPTIONS lists the [TASK] options (name: type, default, meaning).
 
 The classes live in the compiled core (evocore); this plain module is their reference name.
 """
-from evocore import ErPredpreyProblem as PyErProblem, PREDPREY_OPTIONS as TASK_OPTIONS
-from evocore import IR_ROWS, IR_SENSING, RobotWorld, ir_reading, ir_response, ir_table
+from evocore import (
+    IR_ROWS,
+    IR_SENSING,
+    PREDPREY_OPTIONS as TASK_OPTIONS,
+    ErPredpreyProblem as PyErProblem,
+    RobotWorld,
+    ir_reading,
+    ir_response,
+    ir_table,
+)
 
 __all__ = ["PyErProblem", "TASK_OPTIONS", "IR_ROWS", "IR_SENSING", "RobotWorld", "ir_reading", "ir_response",
            "ir_table"]

@@ -13,6 +13,7 @@ when they are present.
 """
 import os
 import sys
+from pathlib import Path
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -33,7 +34,7 @@ TABLES = [
 def read_sample(path):
     """The header (nsensors, nangles, ndist, initdist, interval) and the rows of numbers
     as text, one list of nsensors strings per (distance, angle), distance-major."""
-    lines = open(path).read().split("\n")
+    lines = Path(path).read_text().split("\n")
     header = [int(v) for v in lines[0].split()]
     if len(header) != 5:
         raise ValueError(f"{path}: header must hold 5 integers")
