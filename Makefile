@@ -14,6 +14,8 @@ $(VENV)/.installed: $(SOURCES)
 	$(PYTHON) -m pip install --upgrade pip
 	# the CPU build of torch first, so the rl extra does not pull a CUDA one
 	$(PYTHON) -m pip install "torch==2.13.0"
+	# compiled modules built in place by earlier versions, which would shadow lib/core's
+	rm -f ./*.so
 	$(PYTHON) -m pip install -e ".[test,rl,ray,mujoco,pettingzoo]" -e balance-bot
 	touch $@
 
