@@ -182,3 +182,22 @@ def test_posteval_reward_standard_scores_post_evaluations_on_the_v5_defaults(tmp
         scores[name] = [policy.rollout(2, 100001, collect=0, posteval=p)[0] for p in (False, True)]
     assert scores["trained"][1] == scores["standard"][0] == scores["standard"][1]
     assert scores["trained"][0] < scores["trained"][1]     # the bonus is missing in training
+
+
+def test_an_exploding_simulation_ends_its_episodes_alike_on_both_engines(tmp_path):
+    """Start states far out (reset noise 1000, no termination): MuJoCo raises its bad-state
+    warnings within a few steps; each episode ends there, with the same return and steps
+    on the twin and in Gymnasium's loop, and a finite return."""
+    from evorobotpy import experiment, problems
+    outcomes = []
+    for engine in ("twin", "gymnasium"):
+        write_ini(str(tmp_path), "[ADAPT]\nenvironment = Hopper-v5\n[POLICY]\nntrials = 3\nnhiddens = 0\n"
+                  "out_type = 3\nwinit = 2\n[TASK]\nreset_noise_scale = 1000\nterminate_when_unhealthy = 0\n"
+                  f"engine = {engine}\n")
+        config, _ = experiment.configure(str(tmp_path / "test.ini"))
+        policy = problems.make_policy(config)
+        policy.reset(1)
+        fitness, steps = policy.rollout(3, 5)
+        assert policy.unstable_episodes == 3 and steps < 3 * 10, engine
+        outcomes.append((float(fitness), steps))
+    assert outcomes[0] == outcomes[1] and np.isfinite(outcomes[0][0])

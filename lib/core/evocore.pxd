@@ -8,14 +8,10 @@ from libc.stdint cimport uint64_t
 from libcpp cimport bool as cbool
 from libcpp.string cimport string
 
+from evonet_def cimport EvonetDef
+
+
 cdef extern from "evonet.h" namespace "evo":
-    # a plain struct to Cython, so it converts to and from a dict of its fields
-    ctypedef struct EvonetDef:
-        int nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2, bias
-        int netType, actFunct, outType, wInit, clip, normalize, randAct
-        double randActR, wrange
-        int nbins
-        double low, high
     cdef cppclass Evonet:
         Evonet(const EvonetDef& definition) except +
         Evonet(int nnetworks, int heterogeneous, int ninputs, int nhiddens, int noutputs,

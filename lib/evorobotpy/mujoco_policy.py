@@ -158,29 +158,12 @@ class MujocoPolicy(GymPolicy):
         self.unstable_episodes += int(unstable_counts.sum())
         return [(float(f), int(s), st) for f, s, st in zip(fitness, steps, stats, strict=True)]
 
-    def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
-        """One episode in Gymnasium's environment, with the rule above."""
-        obs = self.start_episode()
-        data = self.env.unwrapped.data
-        self.net.resetNet()
-        total, steps = 0.0, 0
-        while steps < self.maxsteps:
-            self.ob[:] = np.ravel(obs)
-            self.net.updateNet()
-            obs, reward, terminated, truncated, _ = self.env.step(self.action())
-            steps += 1
-            if unstable(data, obs, reward):
-                self.unstable_episodes += 1
-                if watcher:
-                    watcher(trial, steps, 0.0, total)
-                break
-            total += reward
-            if watcher:
-                watcher(trial, steps, reward, total)
-            if terminated or truncated:
-                break
-        return total, steps
-
+    def step_failed(self, obs: np.ndarray, reward: float) -> bool:
+        """The rule above, on Gymnasium's side; counted in unstable_episodes."""
+        if not unstable(self.env.unwrapped.data, obs, reward):
+            return False
+        self.unstable_episodes += 1
+        return True
 
 def make_policy(config: Config, name: str, render_mode: str | None = None) -> MujocoPolicy:
     task = mujoco_tasks.settings(config, name)

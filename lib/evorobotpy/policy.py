@@ -266,13 +266,22 @@ class GymPolicy(Policy):
             self.ob[:] = np.ravel(obs)
             self.net.updateNet()
             obs, reward, terminated, truncated, _ = self.env.step(self.action())
-            total += reward
             steps += 1
+            if self.step_failed(obs, reward):
+                if watcher:
+                    watcher(trial, steps, 0.0, total)
+                break
+            total += reward
             if watcher:
                 watcher(trial, steps, reward, total)
             if terminated or truncated:
                 break
         return total, steps
+
+    def step_failed(self, obs: np.ndarray, reward: float) -> bool:
+        """Whether the step just taken broke the simulation: the episode then ends there
+        and the step earns nothing (MujocoPolicy's rule); no other environment has one."""
+        return False
 
 
 class GymPolicyDiscr(GymPolicy):

@@ -16,6 +16,8 @@ from libcpp cimport bool as cbool
 from libcpp.string cimport string
 from libcpp.vector cimport vector
 
+from evonet_def cimport EvonetDef
+
 cnp.import_array()
 
 cdef extern from "mujoco/mujoco.h":
@@ -25,13 +27,6 @@ cdef extern from "mujoco/mujoco.h":
     int mjVERSION_HEADER
     void mj_deleteModel(mjModel* m)
 
-cdef extern from "evonet.h" namespace "evo":
-    ctypedef struct EvonetDef:
-        int nnetworks, heterogeneous, ninputs, nhiddens, noutputs, nlayers, nhiddens2, bias
-        int netType, actFunct, outType, wInit, clip, normalize, randAct
-        double randActR, wrange
-        int nbins
-        double low, high
 
 cdef extern from "locomotor.h" namespace "evo":
     cdef enum class Robot:

@@ -30,6 +30,7 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
+from bench_parallel import load_trained  # noqa: E402  (run from the repository root: tests/bench is first on sys.path)
 
 from evorobotpy import (  # noqa: E402
     evaluators,
@@ -51,17 +52,6 @@ ROBOTS = {
 }
 TARGET_PYBULLET = {"hopper": 2.5, "halfcheetah": 8.0, "ant": 2.0, "humanoid": 2.5}
 WORKER_ROUNDS = 3
-NORMALISATION_WEIGHT = 1e6   # episodes' worth of statistics behind a loaded normalisation vector
-
-
-def load_trained(policy, path):
-    policy.load_genotype(np.load(path), source=path)
-    if policy.normalize:
-        n = policy.ninputs
-        mean, std = policy.normvector[:n], policy.normvector[n:]
-        policy.norm_count = NORMALISATION_WEIGHT
-        policy.norm_sum = mean * NORMALISATION_WEIGHT
-        policy.norm_sumsq = (std ** 2 + mean ** 2) * NORMALISATION_WEIGHT
 
 
 def training(ini, generations, trained=None, workers=1, slots=None):
