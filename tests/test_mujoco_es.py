@@ -184,11 +184,12 @@ def test_posteval_reward_standard_scores_post_evaluations_on_the_v5_defaults(tmp
     assert scores["trained"][0] < scores["trained"][1]     # the bonus is missing in training
 
 
-def test_an_exploding_simulation_ends_its_episodes_alike_on_both_engines(tmp_path):
+def test_an_exploding_simulation_ends_its_episodes_alike_on_both_engines(tmp_path, monkeypatch):
     """Start states far out (reset noise 1000, no termination): MuJoCo raises its bad-state
     warnings within a few steps; each episode ends there, with the same return and steps
     on the twin and in Gymnasium's loop, and a finite return."""
     from evorobotpy import experiment, problems
+    monkeypatch.chdir(tmp_path)
     outcomes = []
     for engine in ("twin", "gymnasium"):
         write_ini(str(tmp_path), "[ADAPT]\nenvironment = Hopper-v5\n[POLICY]\nntrials = 3\nnhiddens = 0\n"
@@ -199,5 +200,6 @@ def test_an_exploding_simulation_ends_its_episodes_alike_on_both_engines(tmp_pat
         policy.reset(1)
         fitness, steps = policy.rollout(3, 5)
         assert policy.unstable_episodes == 3 and steps < 3 * 10, engine
+        assert not os.path.exists("MUJOCO_LOG.TXT"), "MuJoCo's warnings are dropped, not logged"
         outcomes.append((float(fitness), steps))
     assert outcomes[0] == outcomes[1] and np.isfinite(outcomes[0][0])

@@ -41,18 +41,25 @@ class Scoring:
     twin: object = None    # evomujoco.LocomotorTwin, or None with engine = gymnasium
 
 
-def make_env(name: str, options: dict, render_mode: str | None = None) -> Any:
-    """Gymnasium's environment. MuJoCo's warnings about Gymnasium's own model files (the
-    humanoid's uses a deprecated attribute) are not the user's to act on: they are
-    dropped while it loads, rather than printed and written to MUJOCO_LOG.TXT."""
-    import gymnasium as gym
-
+@contextlib.contextmanager
+def quiet_mujoco() -> Iterator[None]:
+    """MuJoCo's warnings dropped, rather than printed and written to MUJOCO_LOG.TXT in the
+    user's folder: those about Gymnasium's own model files (the humanoid's uses a
+    deprecated attribute) are not the user's to act on, and an unstable simulation is
+    handled by the rule above (MuJoCo still counts its warnings in mjData)."""
     import mujoco
     mujoco.set_mju_user_warning(lambda message: None)
     try:
-        return gym.make(name, render_mode=render_mode, **options)
+        yield
     finally:
         mujoco.set_mju_user_warning(None)
+
+
+def make_env(name: str, options: dict, render_mode: str | None = None) -> Any:
+    """Gymnasium's environment, made quietly."""
+    import gymnasium as gym
+    with quiet_mujoco():
+        return gym.make(name, render_mode=render_mode, **options)
 
 
 def unstable(data: Any, obs: np.ndarray, reward: float) -> bool:
@@ -157,6 +164,10 @@ class MujocoPolicy(GymPolicy):
             self.normvector if self.normalize else None)
         self.unstable_episodes += int(unstable_counts.sum())
         return [(float(f), int(s), st) for f, s, st in zip(fitness, steps, stats, strict=True)]
+
+    def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
+        with quiet_mujoco():
+            return super().episode(trial, watcher)
 
     def step_failed(self, obs: np.ndarray, reward: float) -> bool:
         """The rule above, on Gymnasium's side; counted in unstable_episodes."""
