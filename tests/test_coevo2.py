@@ -343,4 +343,4 @@ def test_api_evolve_gives_coevo2_rows_with_the_columns_coevo2_declares(tmp_path)
     assert run.stats.shape == (2, 7) and run.stats[:, 1].tolist() == [coevo2.PREDATORS, coevo2.PREY]
     assert run.bestg is None and run.best is None
     header = (tmp_path / "statS3.csv").read_text().splitlines()[0]
-    assert header == "generation," + ",".join(run.columns)
+    assert header == "generation," + ",".join(run.columns) + ",seconds"

@@ -118,8 +118,12 @@ def test_statS_csv_holds_the_rows_of_statS_npy_with_named_columns(workdir, algo,
     stats = np.load(os.path.join(workdir, "statS2.npy")).reshape(-1, 6)
     with open(os.path.join(workdir, "statS2.csv"), newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["generation", "steps", "bestfit", "bestgfit", *columns]
+    assert rows[0] == ["generation", "steps", "bestfit", "bestgfit", *columns, "seconds"]
     table = np.array([[float(x) for x in row] for row in rows[1:]])
     assert np.array_equal(table[:, 0], np.arange(1, len(stats) + 1))
-    assert np.array_equal(table[:, 1:], stats, equal_nan=True)    # exactly, NaN included
+    assert np.array_equal(table[:, 1:-1], stats, equal_nan=True)  # exactly, NaN included
     assert rows[1][1] == str(int(stats[0, 0]))                      # whole numbers stay whole
+    seconds = table[:, -1]                                          # the run's time: rising, and no more than it took
+    with open(os.path.join(workdir, "S2.fit")) as f:
+        fit_runtime = float(f.read().split("runtime")[1])
+    assert np.all(seconds >= 0) and np.all(np.diff(seconds) >= 0) and seconds[-1] <= fit_runtime + 0.01

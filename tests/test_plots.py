@@ -80,3 +80,31 @@ def test_plotstat_at_prints_the_first_generation_that_ended_at_or_after_each_ste
         assert bad.returncode == 2 and bad.stderr.strip().splitlines() == [
             f"plotstat.py: error: --at wants numbers separated by commas, like 1,10,50 (millions of steps), "
             f"not {nonsense!r}"]
+
+
+def test_plotstat_tables_add_the_minutes_of_the_csv_seconds_column(tmp_path):
+    rows = [[0.9e6, 9, 10, 5, 7, 0], [2e6, 9, 20.24, 6.5, 8.04, 0], [3.1e6, 9, 30, 7, 9, 0]]
+    write_stats(tmp_path, 3, rows)
+    lines = [f"{g + 1},{','.join(str(x) for x in row)},{seconds}"
+             for g, (row, seconds) in enumerate(zip(rows, (30, 96, 150), strict=True))]
+    (tmp_path / "statS3.csv").write_text("generation,steps,bestfit,bestgfit,avg,centroid,bestsam,seconds\n"
+                                         + "\n".join(lines) + "\n")
+    at = run_script("plotstat.py", ["--at", "1,3", "statS3.npy"], str(tmp_path))
+    assert at.returncode == 0, at.stderr
+    _, header, *printed = at.stdout.splitlines()
+    assert header.split()[-1] == "minutes"
+    assert [line.split()[-1] for line in printed] == ["1.6", "2.5"]    # 96 s and 150 s
+    passed = run_script("plotstat.py", ["--passed", "15,30,99", "statS3.npy"], str(tmp_path))
+    assert passed.returncode == 0, passed.stderr
+    assert passed.stdout.splitlines()[2].split() == ["minutes", "1.6", "2.5"]   # 99 never reached: blank
+    # a CSV of an older es.py, without the column: the tables as before
+    (tmp_path / "statS3.csv").write_text("generation,steps,bestfit,bestgfit,avg,centroid,bestsam\n")
+    assert "minutes" not in run_script("plotstat.py", ["--at", "1", "statS3.npy"], str(tmp_path)).stdout
+
+
+def test_a_checkpoint_without_times_resumes_with_nan_for_its_generations():
+    import math
+
+    from evorobotpy.runs import times_of
+    assert all(math.isnan(s) for s in times_of({}, 3)) and len(times_of({}, 3)) == 3
+    assert times_of({"seconds": np.array([1.5, 2.5])}, 2) == [1.5, 2.5]

@@ -12,10 +12,12 @@
                                                (the first generation that ended at or
                                                after) 1, 10 and 50 million steps
 
-The x axis is the number of environment steps. Without a display the plot is saved as
+Both tables add the run's time in minutes where the statS<seed>.csv beside the file has
+es.py's seconds column. The x axis is the number of environment steps. Without a display the plot is saved as
 a PNG next to the data.
 """
 import glob
+import os
 import re
 
 import numpy as np
@@ -34,6 +36,21 @@ def load_stats(path: str) -> np.ndarray:
     if stats.size % COLUMNS:
         raise ValueError(f"{path}: {stats.size} values is not a multiple of {COLUMNS}")
     return stats.reshape(-1, COLUMNS)
+
+
+def run_minutes(path: str, rows: int) -> np.ndarray | None:
+    """The run's time in minutes when each of the `rows` generations of the statS file
+    `path` ended, from the seconds column of the statS<s>.csv beside it; None where there
+    is no such file or column (runs of older versions), or its rows are not the file's."""
+    table = os.path.splitext(path)[0] + ".csv"
+    if not os.path.isfile(table):
+        return None
+    with open(table) as f:
+        header = f.readline().strip().split(",")
+    if "seconds" not in header:
+        return None
+    seconds = np.loadtxt(table, delimiter=",", skiprows=1, usecols=header.index("seconds"), ndmin=1)
+    return seconds / 60.0 if len(seconds) == rows else None
 
 
 def seed_order(path: str) -> list[int | str]:
@@ -79,15 +96,18 @@ def rows_at(stats: np.ndarray, steps: list[float]) -> list[int | None]:
 def print_at(millions: list[float], paths: list[str]) -> None:
     for path in paths:
         stats = load_stats(path)
+        minutes = run_minutes(path, len(stats))
         print(f"{path}: the first generation that ended at or after each step count")
-        print(f"{'M steps':>10}{'steps':>14}{'bestgfit':>12}{'mean':>12}{'centroid':>12}")
+        print(f"{'M steps':>10}{'steps':>14}{'bestgfit':>12}{'mean':>12}{'centroid':>12}"
+              + ("" if minutes is None else f"{'minutes':>10}"))
         stopped = f"(stopped at {stats[-1, 0] / 1e6:.2f} M)" if len(stats) else "(no generation)"
         for m, i in zip(millions, rows_at(stats, [m * 1e6 for m in millions]), strict=True):
             if i is None:
                 print(f"{m:>10g}{stopped:>26}")
             else:
                 steps, _, bestg, mean, centroid = stats[i, :5]
-                print(f"{m:>10g}{steps:>14,.0f}{bestg:>12.1f}{mean:>12.1f}{centroid:>12.1f}")
+                print(f"{m:>10g}{steps:>14,.0f}{bestg:>12.1f}{mean:>12.1f}{centroid:>12.1f}"
+                      + ("" if minutes is None else f"{minutes[i]:>10.1f}"))
 
 
 def print_passed(levels: list[float], paths: list[str]) -> None:
@@ -95,8 +115,14 @@ def print_passed(levels: list[float], paths: list[str]) -> None:
     width = max(len(p) for p in [label, *paths])
     print(f"{label:<{width}}" + "".join(f"{level:>12g}" for level in levels))
     for path in paths:
-        cells = ("never" if s is None else f"{s / 1e6:.2f} M" for s in first_passed(load_stats(path), levels))
+        stats = load_stats(path)
+        passed = first_passed(stats, levels)
+        cells = ("never" if s is None else f"{s / 1e6:.2f} M" for s in passed)
         print(f"{path:<{width}}" + "".join(f"{cell:>12}" for cell in cells))
+        minutes = run_minutes(path, len(stats))
+        if minutes is not None:
+            at = (None if s is None else minutes[int(np.searchsorted(stats[:, 0], s))] for s in passed)
+            print(f"{'  minutes':<{width}}" + "".join(f"{'' if m is None else f'{m:.1f}':>12}" for m in at))
 
 
 # the flags that take a list of numbers and print a table instead of plotting

@@ -376,7 +376,8 @@ class Runner(Run):
         self.begin_generation()
         result = self.evaluator.run([self.post_evaluation_job(self.pending[1])])[0]
         stopped = copy.copy(self)           # the run as its files show it
-        stopped.stats, stopped.steps = list(self.stats), self.steps + result.steps
+        stopped.stats, stopped.seconds = list(self.stats), list(self.seconds)
+        stopped.steps = self.steps + result.steps
         stopped.finish_pending(result.fitness, show=False)
         self.policy.set_normalization_vector(normvector)   # the centroid as a save now would write it
         stopped.save()

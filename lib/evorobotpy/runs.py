@@ -15,6 +15,7 @@ from __future__ import annotations
 import abc
 import contextlib
 import json
+import math
 import os
 import signal
 import sys
@@ -111,6 +112,13 @@ class StopRequests:
             f"written; run the same command to resume", status)
 
 
+def times_of(ckpt: Mapping[str, Any], generations: int) -> list[float]:
+    """The run time at the end of each generation, as the checkpoint holds it; NaN for
+    the generations of a checkpoint written before es.py recorded them."""
+    seconds = [float(s) for s in ckpt.get("seconds", ())][:generations]
+    return seconds + [math.nan] * (generations - len(seconds))
+
+
 def progress(seed: int, steps: int, budget: int, generation: int) -> str:
     """The start of a generation's console line."""
     return f"Seed {seed} ({100.0 * steps / budget:.1f}%) gen {generation} msteps {steps // 1000000}"
@@ -138,6 +146,7 @@ class Run(abc.ABC):
         self.generation_count = 0
         self.steps = 0
         self.stats: list = []
+        self.seconds: list[float] = []   # the run's time when each generation ended
         self.elapsed_before = 0.0   # run time spent before the last resume
         self.started = time.time()  # reset when the generation loop starts
         self.last: dict = {}        # figures of the last reported generation
@@ -218,6 +227,7 @@ class Run(abc.ABC):
         """Generation's row, its figures and its console line (printed if `show`)."""
         self.last, self.reported, self.last_line = figures, generation, line
         self.stats.append(row)
+        self.seconds.append(self.runtime())
         if show:
             print(line, flush=True)
 
@@ -262,8 +272,9 @@ class Run(abc.ABC):
     def save(self) -> None:
         """The output files, each written atomically, statS<s>.csv among them."""
         self.write_files()
-        files.save_csv(self.path("statS{s}.csv"), ["generation", *self.columns],
-                       [[g + 1, *row] for g, row in enumerate(self.stats)])
+        files.save_csv(self.path("statS{s}.csv"), ["generation", *self.columns, "seconds"],
+                       [[g + 1, *row, round(seconds, 2)]
+                        for g, (row, seconds) in enumerate(zip(self.stats, self.seconds, strict=True))])
         print("save data", flush=True)
 
     def save_on_stop(self) -> None:
@@ -281,7 +292,7 @@ class Run(abc.ABC):
             nparams=np.int64(self.policy.nparams), generation=np.int64(self.generation_count),
             steps=np.int64(self.steps), runtime=np.float64(self.runtime()),
             **self.best_entries(),
-            stats=np.asarray(self.stats, dtype=np.float64),
+            stats=np.asarray(self.stats, dtype=np.float64), seconds=np.asarray(self.seconds, dtype=np.float64),
             last=np.array(json.dumps(self.last)), reported=np.int64(self.reported),
             **self.pending_entries(), **self.policy.normalization_state())
         entries.update(self.state_entries(entries))
@@ -303,6 +314,7 @@ class Run(abc.ABC):
             self.steps = int(ckpt["steps"])
             self.elapsed_before = float(ckpt["runtime"])
             self.stats = list(ckpt["stats"])
+            self.seconds = times_of(ckpt, len(self.stats))
             self.last, self.reported = json.loads(str(ckpt["last"])), int(ckpt["reported"])
             self.policy.set_normalization_state(ckpt)
             self.restore(ckpt)
