@@ -7,6 +7,8 @@ Two kinds of table are checked against the statS<seed>.npy files they describe:
   "not yet" where it never did;
 * the humanoid's tables of "best / mean / centroid" at given step counts, whose cells
   come from the first stat row at or after each count (rounded to one decimal).
+Where such a table has a minutes column, its cells are the run's time at those rows, from
+the seconds column of the statS<seed>.csv beside the file.
 The humanoid's table of parameter sizes is checked against the centroid files it names,
 and its table of the runs' stretches against their stat rows.
 """
@@ -23,7 +25,7 @@ import pytest
 from conftest import ROOT, RUNS_UNDER_WAY
 from evorobotpy import config
 from evorobotpy.openai_es import WEIGHT_DECAY
-from evorobotpy.plotstat import first_passed, load_stats, rows_at
+from evorobotpy.plotstat import first_passed, load_stats, rows_at, run_minutes
 from evorobotpy.problems import make_policy
 
 COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
@@ -31,16 +33,20 @@ COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.
 UNITS = {"M": 1e6, "B": 1e9}
 
 
-def table_after(lines, start, header_prefix):
+def cells(line):
+    return [cell.strip() for cell in line.strip().strip("|").split("|")]
+
+
+def table_after(lines, start, header_prefix, with_header=False):
     """The cells of the rows of the first table at or after `start` whose header starts
-    with `header_prefix`."""
+    with `header_prefix` (and the header's cells first, `with_header`)."""
     i = next((k for k in range(start, len(lines)) if lines[k].startswith(header_prefix)), None)
     assert i is not None, f"no table headed {header_prefix!r}"
-    rows = []
+    rows = [cells(lines[i])] if with_header else []
     for line in lines[i + 2:]:   # past the header and the |---| line
         if not line.startswith("|"):
             break
-        rows.append([cell.strip() for cell in line.strip().strip("|").split("|")])
+        rows.append(cells(line))
     return rows
 
 
@@ -52,7 +58,8 @@ def milestone_tables() -> list:
             match = COMMAND.search(line)
             if match:
                 folder = os.path.relpath(os.path.dirname(readme), ROOT)
-                tables.append(pytest.param(readme, match.group(1), match.group(2), table_after(lines, i, "| level"),
+                tables.append(pytest.param(readme, match.group(1), match.group(2),
+                                           table_after(lines, i, "| level", with_header=True),
                                            id=f"{folder}/{match.group(2)}"))
     return tables
 
@@ -66,13 +73,16 @@ def steps_in(cell: str):
 
 def test_every_experiment_with_a_curve_table_is_checked():
     checked = {os.path.basename(os.path.dirname(p.values[0])) for p in milestone_tables()}
+    assert all("minutes" in p.values[3][0] for p in milestone_tables() if "xmujoco" in p.values[0])
     assert {"xhopper", "xhalfcheetah", "xant", "xwalker", "xhumanoid", "xdpole"} <= checked
 
 
 @pytest.mark.parametrize("readme, levels, stat_file, rows", milestone_tables())
 def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, rows):
+    header, *rows = rows
     levels = [float(level) for level in levels.split(",")]
-    stats = load_stats(os.path.join(os.path.dirname(readme), stat_file))
+    path = os.path.join(os.path.dirname(readme), stat_file)
+    stats = load_stats(path)
     passed = dict(zip(levels, first_passed(stats, levels), strict=True))
     assert rows and all(float(row[0]) in passed for row in rows), "every level of the table is in the command"
     for row in rows:
@@ -83,6 +93,16 @@ def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, row
         else:
             shown, tolerance = steps_in(cell)
             assert abs(shown - steps) <= tolerance * 1.0001, (level, cell, steps)
+            if "minutes" in header:
+                cell = row[header.index("minutes")]
+                assert cell == minutes_cell(path, len(stats), int(np.searchsorted(stats[:, 0], steps))), row
+
+
+def minutes_cell(path, rows, i):
+    """The minutes plotstat prints for row i of the statS file `path`."""
+    minutes = run_minutes(path, rows)
+    assert minutes is not None, f"{path}: a minutes column needs the seconds of the statS csv beside it"
+    return f"{minutes[i]:.1f}"
 
 
 AT_COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --at ([\d.,]+) ([\w/.]+\.npy)` prints these")
@@ -104,7 +124,9 @@ def at_tables() -> list:
 
 
 def test_every_mujoco_robot_has_its_curve_checked():
+    """... against steps and minutes."""
     checked = {p.values[2].split("/")[0] for p in at_tables() if "xmujoco" in p.values[0]}
+    assert all(len(row) == 5 for p in at_tables() if "xmujoco" in p.values[0] for row in p.values[3])
     stat_files = glob.glob(os.path.join(ROOT, "xmujoco", "*", "statS1.npy"))
     shipped = {os.path.basename(os.path.dirname(p)) for p in stat_files} - {
         os.path.basename(folder) for folder, _ in RUNS_UNDER_WAY}
@@ -113,12 +135,15 @@ def test_every_mujoco_robot_has_its_curve_checked():
 
 @pytest.mark.parametrize("readme, budgets, stat_file, rows", at_tables())
 def test_at_rows_are_what_plotstat_prints(readme, budgets, stat_file, rows):
-    stats = load_stats(os.path.join(os.path.dirname(readme), stat_file))
+    path = os.path.join(os.path.dirname(readme), stat_file)
+    stats = load_stats(path)
     budgets = [float(b) for b in budgets.split(",")]
     assert [float(row[0]) for row in rows] == budgets, "one row per budget of the command, in order"
     for row, i in zip(rows, rows_at(stats, [b * 1e6 for b in budgets]), strict=True):
         assert i is not None, (stat_file, row[0], "the run has no row there")
-        assert row[1:] == [f"{v:.1f}" for v in (stats[i, 2], stats[i, 3], stats[i, 4])], (stat_file, row)
+        assert row[1:4] == [f"{v:.1f}" for v in (stats[i, 2], stats[i, 3], stats[i, 4])], (stat_file, row)
+        if len(row) > 4:
+            assert row[4] == minutes_cell(path, len(stats), i), (stat_file, row)
 
 
 HUMANOID = os.path.join(ROOT, "xhumanoid")
