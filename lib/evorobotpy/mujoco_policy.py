@@ -176,6 +176,7 @@ class MujocoPolicy(GymPolicy):
         self.unstable_episodes += 1
         return True
 
+
 def make_policy(config: Config, name: str, render_mode: str | None = None) -> MujocoPolicy:
     task = mujoco_tasks.settings(config, name)
     if config.adapt.nrobots != 1:

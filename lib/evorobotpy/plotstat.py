@@ -13,8 +13,8 @@
                                                after) 1, 10 and 50 million steps
 
 Both tables add the run's time in minutes where the statS<seed>.csv beside the file has
-es.py's seconds column. The x axis is the number of environment steps. Without a display the plot is saved as
-a PNG next to the data.
+es.py's seconds column. The x axis is the number of environment steps. Without a display
+the plot is saved as a PNG next to the data.
 """
 import glob
 import os

@@ -146,7 +146,7 @@ class Run(abc.ABC):
         self.generation_count = 0
         self.steps = 0
         self.stats: list = []
-        self.seconds: list[float] = []   # the run's time when each generation ended
+        self.seconds: list[float] = []   # the run's time as each generation's row was recorded
         self.elapsed_before = 0.0   # run time spent before the last resume
         self.started = time.time()  # reset when the generation loop starts
         self.last: dict = {}        # figures of the last reported generation
