@@ -16,7 +16,7 @@ EXERCISES = os.path.join(ROOT, "exercises")
 SHARED_DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
 # runs committed with their checkpoints to be resumed (xmujoco/README.md): (folder, seed),
 # not shipped robots yet
-RUNS_UNDER_WAY = {("xmujoco/humanoid", 1)}
+RUNS_UNDER_WAY: set[tuple[str, int]] = set()
 
 
 def run_script(script, args, cwd, timeout=600):

@@ -35,7 +35,8 @@ SHIPPED = [                      # folder, .ini for -t, seed, replay (None: as i
     ("xhumanoid", "humanoid.ini", 1, None),
     *[("xhumanoid/unpaired", "../humanoid-unpaired.ini", seed, None) for seed in (2, 3, 4, 5)],   # (xhumanoid/README)
     ("xhumanoid/linear", "../humanoid-linear.ini", 1, None),   # no hidden layer (xhumanoid/README)
-    *[(f"xmujoco/{robot}", f"../{robot}.ini", 1, None) for robot in ("hopper", "halfcheetah", "walker", "ant")],
+    *[(f"xmujoco/{robot}", f"../{robot}.ini", 1, None)
+      for robot in ("hopper", "halfcheetah", "walker", "ant", "humanoid")],
 ]
 
 
@@ -93,6 +94,7 @@ LITERATURE_LEVEL = {
     "xmujoco/halfcheetah": ("../halfcheetah.ini", 3430, 1),
     "xmujoco/walker": ("../walker.ini", 4390, 1),
     "xmujoco/ant": ("../ant.ini", 3580, 1),
+    "xmujoco/humanoid": ("../humanoid.ini", 6000, 1),
 }
 
 
