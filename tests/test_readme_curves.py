@@ -25,7 +25,7 @@ import pytest
 from conftest import ROOT, RUNS_UNDER_WAY
 from evorobotpy import config
 from evorobotpy.openai_es import WEIGHT_DECAY
-from evorobotpy.plotstat import first_passed, load_stats, rows_at, run_minutes
+from evorobotpy.plotstat import first_passed, first_passed_rows, load_stats, rows_at, run_minutes
 from evorobotpy.problems import make_policy
 
 COMMAND = re.compile(r"`python3 \.\./bin/plotstat\.py --passed ([-\d.,]+) ([\w/.]+\.npy)` "
@@ -84,6 +84,7 @@ def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, row
     path = os.path.join(os.path.dirname(readme), stat_file)
     stats = load_stats(path)
     passed = dict(zip(levels, first_passed(stats, levels), strict=True))
+    passed_rows = dict(zip(levels, first_passed_rows(stats, levels), strict=True))
     assert rows and all(float(row[0]) in passed for row in rows), "every level of the table is in the command"
     for row in rows:
         level, cell = float(row[0]), row[1]
@@ -95,7 +96,7 @@ def test_milestone_column_is_what_plotstat_prints(readme, levels, stat_file, row
             assert abs(shown - steps) <= tolerance * 1.0001, (level, cell, steps)
             if "minutes" in header:
                 cell = row[header.index("minutes")]
-                assert cell == minutes_cell(path, len(stats), int(np.searchsorted(stats[:, 0], steps))), row
+                assert cell == minutes_cell(path, len(stats), passed_rows[level]), row
 
 
 def minutes_cell(path, rows, i):

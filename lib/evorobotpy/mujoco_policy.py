@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
+import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
@@ -62,12 +64,20 @@ def make_env(name: str, options: dict, render_mode: str | None = None) -> Any:
         return gym.make(name, render_mode=render_mode, **options)
 
 
-def unstable(data: Any, obs: np.ndarray, reward: float) -> bool:
-    """The rule above, on Gymnasium's side."""
+@functools.cache
+def bad_state_warnings() -> tuple[int, ...]:
+    """The indices in mjData.warning of MuJoCo's bad-position, -velocity and -acceleration
+    warnings (looked up once: the rule is checked every step)."""
     import mujoco
-    bad = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
-    return (any(data.warning[int(w)].number for w in bad) or not np.isfinite(reward)
-            or not np.all(np.isfinite(obs)))
+    kinds = mujoco.mjtWarning
+    return tuple(int(w) for w in (kinds.mjWARN_BADQPOS, kinds.mjWARN_BADQVEL, kinds.mjWARN_BADQACC))
+
+
+def unstable(warning_counts: np.ndarray, obs: np.ndarray, reward: float) -> bool:
+    """The rule above, on Gymnasium's side (`warning_counts`: mjData.warning.number, a view
+    that MuJoCo's steps update)."""
+    return (any(warning_counts[i] for i in bad_state_warnings()) or not math.isfinite(reward)
+            or not np.isfinite(obs).all())
 
 
 class MujocoPolicy(GymPolicy):
@@ -85,6 +95,7 @@ class MujocoPolicy(GymPolicy):
         self.time_limit = env.spec.max_episode_steps if env.spec is not None else None
         self.definition = self.net.definition()
         self.unstable_episodes = 0   # ended by the rule above, since the policy was made
+        self.warning_counts = env.unwrapped.data.warning.number   # MuJoCo's, of the episode's environment
 
     def _scoring(self, env, options, module) -> Scoring:
         if module is None:
@@ -166,12 +177,13 @@ class MujocoPolicy(GymPolicy):
         return [(float(f), int(s), st) for f, s, st in zip(fitness, steps, stats, strict=True)]
 
     def episode(self, trial: int, watcher: Watcher | None) -> tuple[float, int]:
+        self.warning_counts = self.env.unwrapped.data.warning.number   # of the environment scoring it
         with quiet_mujoco():
             return super().episode(trial, watcher)
 
     def step_failed(self, obs: np.ndarray, reward: float) -> bool:
         """The rule above, on Gymnasium's side; counted in unstable_episodes."""
-        if not unstable(self.env.unwrapped.data, obs, reward):
+        if not unstable(self.warning_counts, obs, reward):
             return False
         self.unstable_episodes += 1
         return True

@@ -76,14 +76,16 @@ def parse_numbers(text: str, flag: str, example: str) -> list[float]:
     return numbers
 
 
+def first_passed_rows(stats: np.ndarray, levels: list[float]) -> list[int | None]:
+    """For each level, the first row (generation) whose bestgfit reached it, or None."""
+    rows = [np.flatnonzero(stats[:, 2] >= level) for level in levels]
+    return [int(r[0]) if len(r) else None for r in rows]
+
+
 def first_passed(stats: np.ndarray, levels: list[float]) -> list[float | None]:
     """For each level, the steps at which bestgfit first reached it (None if it never did):
     how the curves of different runs and toolkits are set side by side."""
-    steps = []
-    for level in levels:
-        rows = np.flatnonzero(stats[:, 2] >= level)
-        steps.append(stats[rows[0], 0] if len(rows) else None)
-    return steps
+    return [None if i is None else stats[i, 0] for i in first_passed_rows(stats, levels)]
 
 
 def rows_at(stats: np.ndarray, steps: list[float]) -> list[int | None]:
@@ -116,13 +118,12 @@ def print_passed(levels: list[float], paths: list[str]) -> None:
     print(f"{label:<{width}}" + "".join(f"{level:>12g}" for level in levels))
     for path in paths:
         stats = load_stats(path)
-        passed = first_passed(stats, levels)
-        cells = ("never" if s is None else f"{s / 1e6:.2f} M" for s in passed)
+        rows = first_passed_rows(stats, levels)
+        cells = ("never" if i is None else f"{stats[i, 0] / 1e6:.2f} M" for i in rows)
         print(f"{path:<{width}}" + "".join(f"{cell:>12}" for cell in cells))
         minutes = run_minutes(path, len(stats))
         if minutes is not None:
-            at = (None if s is None else minutes[int(np.searchsorted(stats[:, 0], s))] for s in passed)
-            print(f"{'  minutes':<{width}}" + "".join(f"{'' if m is None else f'{m:.1f}':>12}" for m in at))
+            print(f"{'  minutes':<{width}}" + "".join(f"{'' if i is None else f'{minutes[i]:.1f}':>12}" for i in rows))
 
 
 # the flags that take a list of numbers and print a table instead of plotting
